@@ -1,0 +1,1 @@
+"""Gymnasium and PettingZoo environments for the fuzzy RL experiments (imports nothing from fuzzyrl)."""

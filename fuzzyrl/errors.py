@@ -1,0 +1,60 @@
+"""Errors that point at the input that caused them.
+
+Every problem with user input (a rulebase, an experiment or sweep file) is reported as a
+:class:`RulebaseError` holding one or more :class:`Problem` s, each with the file, line and column,
+what was expected, and — where there is one — the nearest valid name. The CLI prints them and exits
+with status 2; it never shows a traceback for bad input.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+from fuzzyrl.fuzzy.model import Location
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One thing wrong with an input, and where."""
+
+    where: Location
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.where}: {self.message}"
+
+
+class FuzzyRLError(Exception):
+    """Base class of fuzzyrl's own errors."""
+
+
+class RulebaseError(FuzzyRLError, ValueError):
+    """Bad user input: carries every problem found, each located in its file."""
+
+    def __init__(self, problems: Problem | Sequence[Problem]):
+        if isinstance(problems, Problem):
+            problems = [problems]
+        self.problems: list[Problem] = list(problems)
+        super().__init__("\n".join(str(p) for p in self.problems))
+
+    @property
+    def first(self) -> Problem:
+        return self.problems[0]
+
+
+class InputError(FuzzyRLError, ValueError):
+    """A numeric input the engine cannot evaluate (NaN, inf, wrong shape)."""
+
+
+def did_you_mean(name: str, candidates: Iterable[str]) -> str:
+    """`` — did you mean 'X'?`` for the closest candidate, or the list of valid names."""
+    candidates = list(candidates)
+    close = difflib.get_close_matches(name, candidates, n=1, cutoff=0.5)
+    if close:
+        return f" — did you mean '{close[0]}'?"
+    if candidates:
+        shown = ", ".join(f"'{c}'" for c in candidates[:12])
+        return f" (expected one of {shown})"
+    return ""
