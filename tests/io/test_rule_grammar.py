@@ -20,7 +20,7 @@ def test_simple_rule() -> None:
 
 
 def test_or_rule_several_consequents_and_weight() -> None:
-    rule = parse_rule("if food is poor or service is poor then tip is low and mood is bad with 0.25")
+    rule = parse_rule("if food is poor or service is poor then tip is low and mood is bad with .25")
     assert rule.connective == "or"
     assert rule.consequents == (Consequent("tip", "low"), Consequent("mood", "bad"))
     assert rule.weight == 0.25
