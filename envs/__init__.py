@@ -1,1 +1,42 @@
-"""Gymnasium and PettingZoo environments for the fuzzy RL experiments (imports nothing from fuzzyrl)."""
+"""Gymnasium and PettingZoo environments for the fuzzy RL experiments (imports nothing from fuzzyrl).
+
+Importing the package registers the Gymnasium ids (see :func:`register_envs`):
+
+* ``fuzzyrl/CartPoleContinuous-v0`` — :class:`envs.cartpole_continuous.CartPoleContinuousEnv`
+  (with a native vector entry point, :class:`~envs.cartpole_continuous.CartPoleContinuousVectorEnv`);
+* ``fuzzyrl/PowerControl-v0`` — :class:`envs.power_control.PowerControlEnv`.
+
+The PettingZoo environments are modules with a ``parallel_env(...)`` factory:
+:mod:`envs.tileworld_v0` and :mod:`envs.sensor_allocation_v0`.
+"""
+
+from __future__ import annotations
+
+import gymnasium as gym
+
+__all__ = ["ENV_IDS", "register_envs"]
+
+_SPECS: dict[str, dict[str, str]] = {
+    "fuzzyrl/CartPoleContinuous-v0": {
+        "entry_point": "envs.cartpole_continuous:CartPoleContinuousEnv",
+        "vector_entry_point": "envs.cartpole_continuous:CartPoleContinuousVectorEnv",
+    },
+    "fuzzyrl/PowerControl-v0": {"entry_point": "envs.power_control:PowerControlEnv"},
+}
+
+ENV_IDS: tuple[str, ...] = tuple(_SPECS)
+
+
+def register_envs() -> None:
+    """Register the fuzzyrl Gymnasium ids; ids already registered are left as they are.
+
+    Also the ``gymnasium.envs`` entry point of the distribution, so calling it more than once (or
+    after ``import envs``) neither warns nor fails. The envs truncate episodes themselves (their
+    ``max_episode_steps`` argument), so no ``TimeLimit`` wrapper is registered.
+    """
+    for env_id, entry_points in _SPECS.items():
+        if env_id not in gym.registry:
+            gym.register(id=env_id, **entry_points)
+
+
+register_envs()
