@@ -1,9 +1,12 @@
-"""Gymnasium and PettingZoo environments for the fuzzy RL experiments (imports nothing from fuzzyrl).
+"""Gymnasium and PettingZoo environments for the fuzzy RL experiments.
+
+The package imports nothing from fuzzyrl.
 
 Importing the package registers the Gymnasium ids (see :func:`register_envs`):
 
 * ``fuzzyrl/CartPoleContinuous-v0`` — :class:`envs.cartpole_continuous.CartPoleContinuousEnv`
-  (with a native vector entry point, :class:`~envs.cartpole_continuous.CartPoleContinuousVectorEnv`);
+  (with a native vector entry point,
+  :class:`~envs.cartpole_continuous.CartPoleContinuousVectorEnv`);
 * ``fuzzyrl/PowerControl-v0`` — :class:`envs.power_control.PowerControlEnv`.
 
 The PettingZoo environments are modules with a ``parallel_env(...)`` factory:

@@ -41,7 +41,11 @@ def fill_circle(canvas: Canvas, cx: float, cy: float, radius: float, colour: Col
 
 
 def draw_segment(
-    canvas: Canvas, start: tuple[float, float], end: tuple[float, float], width: float, colour: Colour
+    canvas: Canvas,
+    start: tuple[float, float],
+    end: tuple[float, float],
+    width: float,
+    colour: Colour,
 ) -> None:
     """Draw the segment from ``start`` to ``end`` as a band of total ``width`` pixels."""
     cols, rows = _pixel_grid(canvas)

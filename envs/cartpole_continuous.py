@@ -53,9 +53,7 @@ class CartPolePhysics:
         """The force box ``[-force_mag, force_mag]`` in newtons."""
         return spaces.Box(-self.force_mag, self.force_mag, shape=(1,), dtype=np.float32)
 
-    def step(
-        self, state: tuple[Any, Any, Any, Any], force: Any
-    ) -> tuple[Any, Any, Any, Any]:
+    def step(self, state: tuple[Any, Any, Any, Any], force: Any) -> tuple[Any, Any, Any, Any]:
         """One explicit Euler step of ``(x, ẋ, θ, θ̇)`` under ``force``; scalars or arrays.
 
         Without friction the operations are those of Gymnasium's ``CartPole-v1`` in the same
