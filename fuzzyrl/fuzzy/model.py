@@ -142,7 +142,7 @@ class Consequent:
 
 @dataclass(frozen=True)
 class Rule:
-    """``if A and B ... then C [and D] [with weight]``; one connective (``and`` or ``or``) a rule."""
+    """``if A and B ... then C [and D] [with w]``; one connective (``and`` or ``or``) a rule."""
 
     antecedents: tuple[Antecedent, ...]
     consequents: tuple[Consequent, ...]

@@ -1,0 +1,738 @@
+"""The compiled, vectorised fuzzy inference engine with analytic gradients.
+
+A :class:`RuleBase` compiles once into flat numpy arrays; a batch ``X[B, n_inputs]`` then flows
+
+``memberships [B, n_terms] → rule strengths [B, n_rules] → outputs [B, n_outputs]``
+
+in a handful of array operations a stage, with no per-sample Python loop.
+
+Parameters
+----------
+All learnable numbers — every input and output term's parameters, TSK coefficients — live in one
+flat float vector :attr:`CompiledFIS.params` (names in :attr:`CompiledFIS.param_names`). Terms are
+laid out family by family, so that each family's parameter matrix is a *view* into that vector:
+learners update ``fis.params`` in place and the next evaluation sees it; :meth:`to_rulebase`
+writes the vector back into a copy of the rulebase.
+
+Inference
+---------
+* Rule strength: the antecedent memberships of a rule (after hedges: ``not`` 1-μ, ``very`` μ²,
+  ``somewhat`` √μ, applied right to left) are combined by the conjunction (``min``, ``product``,
+  GARIC's ``softmin`` ``Σ μ_i e^{-k μ_i} / Σ e^{-k μ_i}``) or, for ``or`` rules, the disjunction
+  (``max``, ``probsum``), then multiplied by the rule weight.
+* Grid (Mamdani) outputs — ``centroid``, ``bisector``, ``mom``, ``som``, ``lom``: each consequent
+  term, sampled on ``resolution`` points of the output range, is clipped (``min``) or scaled
+  (``product``) by its rule's strength; the results are aggregated by ``max`` or ``sum``. The
+  centroid and bisector integrate the aggregated set as the piecewise-linear function through the
+  grid points (as scikit-fuzzy does), not as a Riemann sum.
+* Rule-wise outputs — ``wavg`` ``Σ w_r z_r / Σ w_r`` and ``wsum`` ``Σ w_r z_r``: z_r is a TSK
+  consequent (``constant`` v, ``linear`` c_0 + Σ c_i x_i) or the centre of the consequent term;
+  ``lmom``: z_r is the local mean of maximum of the consequent clipped at w_r (GARIC).
+
+Edge cases (documented behaviour)
+---------------------------------
+* Inputs outside a variable's range are clipped to it (and the input gradient there is 0).
+* NaN or infinite inputs raise :class:`fuzzyrl.errors.InputError` naming the row and variable.
+* When no rule fires for an output (Σ w = 0, or an empty aggregated set), that output is its
+  variable's ``default`` (the range midpoint if none was declared) and :attr:`Evaluation.fired`
+  is False there — never NaN.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from fuzzyrl.errors import InputError, Problem, RulebaseError
+from fuzzyrl.fuzzy.model import (
+    GRID_DEFUZZIFIERS,
+    SHAPE_PARAM_NAMES,
+    Location,
+    RuleBase,
+    Variable,
+)
+from fuzzyrl.fuzzy.terms import FAMILIES, Family
+
+Array = np.ndarray
+
+#: rows of a batch evaluated together on grid outputs (bounds the [rows, terms, grid] scratch).
+_GRID_CHUNK_ELEMENTS = 2_000_000
+
+
+@dataclass
+class Evaluation:
+    """Everything one batch evaluation computes."""
+
+    outputs: Array  #: [B, n_outputs]
+    strengths: Array  #: [B, n_rules], after hedges, connective and rule weight
+    memberships: Array  #: [B, n_terms], in the order of CompiledFIS.term_keys
+    fired: Array  #: [B, n_outputs] bool: False where no rule fired and the default was used
+
+    @property
+    def no_rule_fired(self) -> int:
+        """How many (row, output) pairs fell back on the output's default."""
+        return int((~self.fired).sum())
+
+
+@dataclass
+class Gradient(Evaluation):
+    """An evaluation with the analytic derivatives of the outputs."""
+
+    d_params: Array = None  #: [B, n_outputs, n_params]: ∂y/∂params (order of param_names)
+    d_inputs: Array = None  #: [B, n_outputs, n_inputs]: ∂y/∂x
+
+
+@dataclass
+class _Block:
+    """Terms of one family: their slots and the view of their parameters in the flat vector."""
+
+    family: Family
+    start: int  #: first parameter index in the flat vector
+    n: int  #: number of terms
+    p: int  #: parameters a term
+    cols: slice  #: their columns in the membership matrix / output-term axis
+
+    def params(self, theta: Array) -> Array:
+        return theta[self.start : self.start + self.n * self.p].reshape(self.n, self.p)
+
+    @property
+    def param_slice(self) -> slice:
+        return slice(self.start, self.start + self.n * self.p)
+
+
+def _family(shape: str) -> Family | None:
+    return FAMILIES.get(shape)
+
+
+class _Output:
+    """The compiled consequent side of one output variable."""
+
+    def __init__(self, fis: CompiledFIS, index: int, var: Variable, theta_parts: list, names: list):
+        rb = fis.rulebase
+        ops = rb.operators
+        self.index = index
+        self.name = var.name
+        self.lo, self.hi = float(var.range[0]), float(var.range[1])
+        self.default = float(var.default) if var.default is not None else 0.5 * (self.lo + self.hi)
+        self.defuzzifier = ops.defuzzifier
+        n_in = len(rb.inputs)
+        # terms sorted by family; linear terms are their own block (n_in + 1 coefficients)
+        order = sorted(range(len(var.terms)), key=lambda i: var.terms[i].shape)
+        self.term_pos = {var.terms[i].name: k for k, i in enumerate(order)}
+        self.blocks: list[_Block] = []
+        self.linear: _Block | None = None
+        col = 0
+        start = fis._n_theta
+        for shape in dict.fromkeys(var.terms[i].shape for i in order):
+            members = [var.terms[i] for i in order if var.terms[i].shape == shape]
+            p = n_in + 1 if shape == "linear" else len(SHAPE_PARAM_NAMES[shape])
+            block = _Block(_family(shape), start, len(members), p, slice(col, col + len(members)))
+            for t in members:
+                theta_parts.append(np.asarray(t.params, dtype=float))
+                pn = (
+                    [f"c_{i}" for i in rb.input_names] + ["c_0"]
+                    if shape == "linear"
+                    else SHAPE_PARAM_NAMES[shape]
+                )
+                names.extend(f"{var.name}.{t.name}.{q}" for q in pn)
+            if shape == "linear":
+                self.linear = block
+            else:
+                self.blocks.append(block)
+            start += block.n * block.p
+            col += block.n
+        fis._n_theta = start
+        self.n_terms = col
+        # rules with a consequent on this output, sorted by the consequent's term position
+        pairs = []
+        for r, rule in enumerate(rb.rules):
+            for c in rule.consequents:
+                if c.variable == var.name:
+                    pairs.append((self.term_pos[c.term], r))
+        pairs.sort()
+        self.rules = np.array([r for _, r in pairs], dtype=np.intp)
+        self.cterm = np.array([t for t, _ in pairs], dtype=np.intp)
+        # one-hot rule → term, for scatter-adds of gradients
+        self.rule_term = np.zeros((len(self.rules), self.n_terms))
+        self.rule_term[np.arange(len(self.rules)), self.cterm] = 1.0
+        if self.defuzzifier in GRID_DEFUZZIFIERS:
+            self._compile_grid(ops.resolution, ops.implication, ops.aggregation)
+
+    # -- grid (Mamdani) -------------------------------------------------------------------------
+    def _compile_grid(self, resolution: int, implication: str, aggregation: str) -> None:
+        self.grid = np.linspace(self.lo, self.hi, resolution)
+        h = self.grid[1] - self.grid[0]
+        # piecewise-linear integration weights: area = m·v, moment = m·u
+        self.v = np.full(resolution, h)
+        self.v[[0, -1]] = 0.5 * h
+        self.u = np.zeros(resolution)
+        self.u[:-1] += h * h / 6.0 + self.grid[:-1] * h / 2.0
+        self.u[1:] += h * h / 3.0 + self.grid[:-1] * h / 2.0
+        self.implication = implication
+        self.aggregation = aggregation
+        # rules grouped by consequent term (valid whenever aggregation commutes with implication)
+        self.grouped = not (aggregation == "sum" and implication == "min")
+        used, starts = np.unique(self.cterm, return_index=True)
+        self.used_terms = used
+        self.group_starts = starts
+
+    def grid_terms(self, theta: Array) -> Array:
+        """Consequent memberships on the grid, [n_terms, G]."""
+        G = self.grid[:, None]
+        return np.concatenate([b.family.value(G, b.params(theta)) for b in self.blocks], axis=1).T
+
+    def _implicated(self, w: Array, T: Array) -> tuple[Array, Array]:
+        """Per-group strengths W [B, n_u] (or per rule) and implicated sets I [B, n_u, G]."""
+        if self.grouped:
+            ws = w[:, self.rules]
+            if self.aggregation == "max":
+                W = np.maximum.reduceat(ws, self.group_starts, axis=1)
+            else:
+                W = np.add.reduceat(ws, self.group_starts, axis=1)
+            Tu = T[self.used_terms]
+        else:
+            W = w[:, self.rules]
+            Tu = T[self.cterm]
+        if self.implication == "min":
+            I = np.minimum(W[:, :, None], Tu[None, :, :])
+        else:
+            I = W[:, :, None] * Tu[None, :, :]
+        return W, I
+
+    def _aggregate(self, I: Array) -> Array:
+        return I.max(axis=1) if self.aggregation == "max" else I.sum(axis=1)
+
+    def _defuzzify_grid(self, m: Array) -> tuple[Array, Array]:
+        area = m @ self.v
+        fired = area > 0.0
+        safe = np.where(fired, area, 1.0)
+        d = self.defuzzifier
+        if d == "centroid":
+            y = (m @ self.u) / safe
+        elif d == "bisector":
+            y = self._bisector(m, area)
+        else:
+            mx = m.max(axis=1, keepdims=True)
+            top = m >= mx - 1e-12 * np.maximum(mx, 1.0)
+            if d == "mom":
+                y = (top @ self.grid) / top.sum(axis=1)
+            elif d == "som":
+                y = self.grid[np.argmax(top, axis=1)]
+            else:
+                y = self.grid[len(self.grid) - 1 - np.argmax(top[:, ::-1], axis=1)]
+        return np.where(fired, y, self.default), fired
+
+    def _bisector(self, m: Array, area: Array) -> Array:
+        """The point splitting the piecewise-linear area in two halves (exact within a segment)."""
+        h = self.grid[1] - self.grid[0]
+        seg = 0.5 * h * (m[:, :-1] + m[:, 1:])
+        cum = np.cumsum(seg, axis=1)
+        half = 0.5 * area
+        k = np.argmax(cum >= half[:, None] - 1e-15, axis=1)
+        rows = np.arange(len(m))
+        before = np.where(k > 0, cum[rows, np.maximum(k - 1, 0)], 0.0)
+        rest = half - before
+        y1, y2 = m[rows, k], m[rows, k + 1]
+        slope = (y2 - y1) / h
+        flat = np.abs(slope) < 1e-12
+        # solve y1 t + slope t²/2 = rest for t in [0, h]
+        disc = np.maximum(y1 * y1 + 2.0 * slope * rest, 0.0)
+        t_curved = (np.sqrt(disc) - y1) / np.where(flat, 1.0, slope)
+        t_flat = rest / np.where(y1 > 0, y1, 1.0)
+        t = np.where(flat, t_flat, t_curved)
+        return self.grid[k] + np.clip(t, 0.0, h)
+
+    # -- rule-wise (weighted average, sum, LMOM) ----------------------------------------------
+    def term_values(self, theta: Array, X: Array) -> Array:
+        """z of each consequent term for the weighted average, [B or 1, n_terms]."""
+        parts = [b.family.centre(b.params(theta))[None, :] for b in self.blocks]
+        if self.linear is not None:
+            C = self.linear.params(theta)
+            parts.append(X @ C[:, :-1].T + C[:, -1])
+        B = X.shape[0]
+        return np.concatenate([np.broadcast_to(p, (B, p.shape[1])) for p in parts], axis=1)
+
+    def rule_values(self, theta: Array, X: Array, ws: Array) -> tuple[Array, Array | None]:
+        """z_r [B, R_o] for this output's rules and, for LMOM, ∂z_r/∂w_r."""
+        if self.defuzzifier != "lmom":
+            return self.term_values(theta, X)[:, self.cterm], None
+        z = np.empty_like(ws)
+        dz = np.empty_like(ws)
+        for b in self.blocks:
+            sel = (self.cterm >= b.cols.start) & (self.cterm < b.cols.stop)
+            if not sel.any():
+                continue
+            P = b.params(theta)[self.cterm[sel] - b.cols.start]
+            mid, dmid, _ = b.family.cut_mid(P, ws[:, sel], self.lo, self.hi)
+            z[:, sel] = mid
+            dz[:, sel] = dmid
+        return z, dz
+
+    def evaluate(self, theta: Array, X: Array, w: Array) -> tuple[Array, Array]:
+        if len(self.rules) == 0:
+            B = X.shape[0]
+            return np.full(B, self.default), np.zeros(B, dtype=bool)
+        if self.defuzzifier in GRID_DEFUZZIFIERS:
+            T = self.grid_terms(theta)
+            B = X.shape[0]
+            chunk = max(1, _GRID_CHUNK_ELEMENTS // (T.size * max(len(self.used_terms), 1)))
+            ys, fs = [], []
+            for s in range(0, B, chunk):
+                _, I = self._implicated(w[s : s + chunk], T)
+                y, f = self._defuzzify_grid(self._aggregate(I))
+                ys.append(y)
+                fs.append(f)
+            return np.concatenate(ys), np.concatenate(fs)
+        ws = w[:, self.rules]
+        z, _ = self.rule_values(theta, X, ws)
+        num = (ws * z).sum(axis=1)
+        if self.defuzzifier == "wsum":
+            den = ws.sum(axis=1)
+            fired = den > 0.0
+            return np.where(fired, num, self.default), fired
+        den = ws.sum(axis=1)
+        fired = den > 0.0
+        return np.where(fired, num / np.where(fired, den, 1.0), self.default), fired
+
+    # -- gradients ------------------------------------------------------------------------------
+    def gradient(
+        self, theta: Array, X: Array, w: Array, d_theta: Array
+    ) -> tuple[Array, Array, Array, Array]:
+        """Output, fired mask, ∂y/∂w [B, R] and ∂y/∂x (direct part) [B, n_in].
+
+        Adds the derivative with respect to this output's own parameters into ``d_theta[B, P]``.
+        """
+        B, R = w.shape
+        dy_dw = np.zeros((B, R))
+        dy_dx = np.zeros(X.shape)
+        if len(self.rules) == 0:
+            return np.full(B, self.default), np.zeros(B, dtype=bool), dy_dw, dy_dx
+        if self.defuzzifier in GRID_DEFUZZIFIERS:
+            return self._grid_gradient(theta, X, w, d_theta, dy_dw, dy_dx)
+        ws = w[:, self.rules]
+        z, dz_dw = self.rule_values(theta, X, ws)
+        den = ws.sum(axis=1)
+        fired = den > 0.0
+        if self.defuzzifier == "wsum":
+            y = np.where(fired, (ws * z).sum(axis=1), self.default)
+            g_w = z.copy()  # ∂y/∂w_r
+            g_z = ws.copy()  # ∂y/∂z_r
+        else:
+            sden = np.where(fired, den, 1.0)
+            y = np.where(fired, (ws * z).sum(axis=1) / sden, self.default)
+            g_w = (z - y[:, None]) / sden[:, None]
+            g_z = ws / sden[:, None]
+        if dz_dw is not None:
+            g_w = g_w + g_z * dz_dw
+        g_w[~fired] = 0.0
+        g_z[~fired] = 0.0
+        np.add.at(dy_dw, (slice(None), self.rules), g_w)
+        # parameters of the consequent terms
+        for b in self.blocks:
+            sel = (self.cterm >= b.cols.start) & (self.cterm < b.cols.stop)
+            if not sel.any():
+                continue
+            local = self.cterm[sel] - b.cols.start
+            P = b.params(theta)
+            if self.defuzzifier == "lmom":
+                _, _, dP = b.family.cut_mid(P[local], ws[:, sel], self.lo, self.hi)
+            else:
+                dP = _centre_jacobian(b, P)[local][None, :, :]
+            contrib = g_z[:, sel, None] * dP  # [B, R_sel, p]
+            onehot = np.zeros((int(sel.sum()), b.n))
+            onehot[np.arange(len(local)), local] = 1.0
+            d_theta[:, b.param_slice] += np.einsum("brk,rt->btk", contrib, onehot).reshape(B, -1)
+        if self.linear is not None:
+            b = self.linear
+            sel = (self.cterm >= b.cols.start) & (self.cterm < b.cols.stop)
+            if sel.any():
+                local = self.cterm[sel] - b.cols.start
+                Xe = np.concatenate([X, np.ones((B, 1))], axis=1)  # ∂z/∂c = (x, 1)
+                onehot = np.zeros((int(sel.sum()), b.n))
+                onehot[np.arange(len(local)), local] = 1.0
+                gt = g_z[:, sel] @ onehot  # [B, n_lin]
+                d_theta[:, b.param_slice] += (gt[:, :, None] * Xe[:, None, :]).reshape(B, -1)
+                C = b.params(theta)
+                dy_dx += gt @ C[:, :-1]
+        return y, fired, dy_dw, dy_dx
+
+    def _grid_gradient(self, theta, X, w, d_theta, dy_dw, dy_dx):
+        if self.defuzzifier != "centroid":
+            raise NotImplementedError(
+                f"the '{self.defuzzifier}' defuzzifier is piecewise constant on its grid: "
+                "it has no gradient (use centroid, wavg, wsum or lmom)"
+            )
+        T = self.grid_terms(theta)  # [n_t, G]
+        W, I = self._implicated(w, T)  # [B, n_u, G]
+        m = self._aggregate(I)
+        area = m @ self.v
+        fired = area > 0.0
+        sarea = np.where(fired, area, 1.0)
+        y = np.where(fired, (m @ self.u) / sarea, self.default)
+        dy_dm = (self.u[None, :] - y[:, None] * self.v[None, :]) / sarea[:, None]  # [B, G]
+        dy_dm[~fired] = 0.0
+        # ∂m/∂I
+        if self.aggregation == "max":
+            win = np.argmax(I, axis=1)  # [B, G]
+            dm_dI = np.zeros_like(I)
+            np.put_along_axis(dm_dI, win[:, None, :], 1.0, axis=1)
+        else:
+            dm_dI = np.ones_like(I)
+        Tu = T[self.used_terms] if self.grouped else T[self.cterm]
+        if self.implication == "min":
+            dI_dW = (W[:, :, None] < Tu[None]).astype(float)
+            dI_dT = 1.0 - dI_dW
+        else:
+            dI_dW = np.broadcast_to(Tu[None], I.shape)
+            dI_dT = np.broadcast_to(W[:, :, None], I.shape)
+        g_I = dy_dm[:, None, :] * dm_dI  # [B, n_u, G]
+        g_W = (g_I * dI_dW).sum(axis=2)  # [B, n_u]
+        g_T = g_I * dI_dT  # [B, n_u, G]
+        # ∂W/∂w_r
+        ws = w[:, self.rules]
+        if self.grouped:
+            group = np.searchsorted(self.used_terms, self.cterm)
+            if self.aggregation == "max":
+                # the strongest rule of each group carries the derivative (shared between ties)
+                is_win = (ws >= W[:, group]).astype(float)
+                n_win = np.add.reduceat(is_win, self.group_starts, axis=1)
+                g_r = is_win * g_W[:, group] / n_win[:, group]
+            else:
+                g_r = g_W[:, group]
+            g_term = np.zeros((len(ws), self.n_terms, g_T.shape[2]))
+            g_term[:, self.used_terms] = g_T
+        else:
+            g_r = g_W
+            g_term = np.einsum("brg,rt->btg", g_T, self.rule_term)
+        np.add.at(dy_dw, (slice(None), self.rules), g_r)
+        # ∂T/∂params on the grid
+        G = self.grid[:, None]
+        for b in self.blocks:
+            dP = b.family.d_params(G, b.params(theta))  # [G, n, p]
+            d_theta[:, b.param_slice] += np.einsum(
+                "btg,gtk->btk", g_term[:, b.cols, :], dP
+            ).reshape(len(ws), -1)
+        return y, fired, dy_dw, dy_dx
+
+
+def _centre_jacobian(block: _Block, P: Array) -> Array:
+    """∂centre/∂params of each term of a block, [n, p]."""
+    J = np.zeros((block.n, block.p))
+    shape = block.family.shape
+    if shape in ("triangle", "singleton", "constant"):
+        J[:, 1 if shape == "triangle" else 0] = 1.0
+    elif shape == "trapezoid":
+        J[:, 1] = J[:, 2] = 0.5
+    elif shape in ("gaussian",):
+        J[:, 0] = 1.0
+    elif shape in ("bell",):
+        J[:, 2] = 1.0
+    elif shape == "sigmoid":
+        J[:, 1] = 1.0
+    elif shape == "rshoulder":
+        J[:, 1] = 1.0
+    elif shape == "lshoulder":
+        J[:, 0] = 1.0
+    return J
+
+
+_HEDGE_POWER = {"very": 2.0, "somewhat": 0.5}
+
+
+class CompiledFIS:
+    """A rulebase compiled into flat arrays; call it on a batch ``X[B, n_inputs]``.
+
+    >>> fis = load_rulebase("rulebases/tipping.yaml").compile()   # doctest: +SKIP
+    >>> fis([[6.5, 9.8]])                                        # doctest: +SKIP
+    """
+
+    def __init__(self, rulebase: RuleBase):
+        _check_valid(rulebase)
+        self.rulebase = rulebase
+        rb = rulebase
+        ops = rb.operators
+        self.conjunction = ops.conjunction
+        self.disjunction = ops.disjunction
+        self.softmin_k = float(ops.softmin_k)
+        self.n_inputs = len(rb.inputs)
+        self.n_outputs = len(rb.outputs)
+        self.n_rules = len(rb.rules)
+        self.lo = np.array([v.range[0] for v in rb.inputs], dtype=float)
+        self.hi = np.array([v.range[1] for v in rb.inputs], dtype=float)
+        theta_parts: list[Array] = []
+        names: list[str] = []
+        self._n_theta = 0
+        # -- input terms, family by family ------------------------------------------------------
+        entries = [
+            (t.shape, vi, ti) for vi, v in enumerate(rb.inputs) for ti, t in enumerate(v.terms)
+        ]
+        entries.sort(key=lambda e: (e[0], e[1], e[2]))
+        self.term_keys: list[tuple[str, str]] = []
+        self.blocks: list[_Block] = []
+        self._block_vars: list[Array] = []
+        col = 0
+        for shape in dict.fromkeys(e[0] for e in entries):
+            members = [e for e in entries if e[0] == shape]
+            p = len(SHAPE_PARAM_NAMES[shape])
+            block = _Block(
+                FAMILIES[shape], self._n_theta, len(members), p, slice(col, col + len(members))
+            )
+            for _, vi, ti in members:
+                var, term = rb.inputs[vi], rb.inputs[vi].terms[ti]
+                self.term_keys.append((var.name, term.name))
+                theta_parts.append(np.asarray(term.params, dtype=float))
+                names.extend(f"{var.name}.{term.name}.{q}" for q in SHAPE_PARAM_NAMES[shape])
+            self.blocks.append(block)
+            self._block_vars.append(np.array([vi for _, vi, _ in members], dtype=np.intp))
+            self._n_theta += block.n * block.p
+            col += block.n
+        self.n_terms = col
+        self.n_input_params = self._n_theta
+        term_col = {k: i for i, k in enumerate(self.term_keys)}
+        self.term_var = np.empty(self.n_terms, dtype=np.intp)
+        for (vname, _), i in term_col.items():
+            self.term_var[i] = rb.input_names.index(vname)
+        # -- rules: antecedent slots --------------------------------------------------------------
+        S = max(1, max((len(r.antecedents) for r in rb.rules), default=1))
+        self.n_slots = S
+        self.ant_idx = np.full((self.n_rules, S), self.n_terms, dtype=np.intp)  # n_terms = "1"
+        self.used = np.zeros((self.n_rules, S), dtype=bool)
+        self.power_in = np.ones((self.n_rules, S))
+        self.negate = np.zeros((self.n_rules, S), dtype=bool)
+        self.power_out = np.ones((self.n_rules, S))
+        self.is_or = np.array([r.connective == "or" for r in rb.rules], dtype=bool)
+        self.weights = np.array([float(r.weight) for r in rb.rules])
+        for r, rule in enumerate(rb.rules):
+            for s, a in enumerate(rule.antecedents):
+                self.ant_idx[r, s] = term_col[(a.variable, a.term)]
+                self.used[r, s] = True
+                # hedges apply innermost (rightmost) first: μ^p_in, then not, then ^p_out
+                for h in reversed(a.hedges):
+                    if h == "not":
+                        if self.negate[r, s]:
+                            raise RulebaseError(
+                                Problem(
+                                    rule.where or Location(rb.source),
+                                    f"at most one 'not' an antecedent, in '{rule.text}'",
+                                )
+                            )
+                        self.negate[r, s] = True
+                    elif self.negate[r, s]:
+                        self.power_out[r, s] *= _HEDGE_POWER[h]
+                    else:
+                        self.power_in[r, s] *= _HEDGE_POWER[h]
+        self._has_hedges = bool(
+            (self.power_in != 1.0).any() or (self.power_out != 1.0).any() or self.negate.any()
+        )
+        self._any_or = bool(self.is_or.any())
+        self._weighted = bool((self.weights != 1.0).any())
+        # slot → term scatter matrix for gradients, [R*S, n_terms + 1]
+        self._scatter = np.zeros((self.n_rules * S, self.n_terms + 1))
+        self._scatter[np.arange(self.n_rules * S), self.ant_idx.ravel()] = 1.0
+        self._scatter = self._scatter[:, : self.n_terms]
+        # -- outputs ----------------------------------------------------------------------------
+        self.outputs = [
+            _Output(self, o, var, theta_parts, names) for o, var in enumerate(rb.outputs)
+        ]
+        self.params = (
+            np.concatenate(theta_parts) if theta_parts else np.zeros(0, dtype=float)
+        ).astype(float)
+        self.param_names = names
+        self.initial_params = self.params.copy()
+
+    # -- parameter access ---------------------------------------------------------------------
+    def param_index(self, variable: str, term: str) -> slice:
+        """The slice of :attr:`params` holding one term's parameters."""
+        prefix = f"{variable}.{term}."
+        idx = [i for i, n in enumerate(self.param_names) if n.startswith(prefix)]
+        if not idx:
+            raise KeyError(f"no term '{term}' of '{variable}'")
+        return slice(idx[0], idx[-1] + 1)
+
+    def to_rulebase(self) -> RuleBase:
+        """A copy of the rulebase with the current :attr:`params` written into its terms."""
+        changes: dict[tuple[str, str], tuple[float, ...]] = {}
+        for var in (*self.rulebase.inputs, *self.rulebase.outputs):
+            for t in var.terms:
+                changes[(var.name, t.name)] = tuple(
+                    float(v) for v in self.params[self.param_index(var.name, t.name)]
+                )
+        return self.rulebase.with_term_params(changes)
+
+    # -- evaluation -----------------------------------------------------------------------------
+    def _prepare(self, X) -> tuple[Array, bool]:
+        X = np.asarray(X, dtype=float)
+        single = X.ndim == 1
+        if single:
+            X = X[None, :]
+        if X.ndim != 2 or X.shape[1] != self.n_inputs:
+            raise InputError(
+                f"expected inputs of shape [B, {self.n_inputs}] "
+                f"({', '.join(self.rulebase.input_names)}), got {np.shape(X)}"
+            )
+        if not np.isfinite(X).all():
+            row, col = np.argwhere(~np.isfinite(X))[0]
+            raise InputError(
+                f"input '{self.rulebase.input_names[col]}' is {X[row, col]} in row {row}: "
+                "inputs must be finite numbers"
+            )
+        return np.clip(X, self.lo, self.hi), single
+
+    def memberships(self, X: Array) -> Array:
+        """μ of every input term, [B, n_terms] (columns: :attr:`term_keys`), of prepared inputs."""
+        M = np.empty((X.shape[0], self.n_terms))
+        theta = self.params
+        for block, vars_ in zip(self.blocks, self._block_vars, strict=False):
+            M[:, block.cols] = block.family.value(X[:, vars_], block.params(theta))
+        return M
+
+    def _slots(self, M: Array) -> Array:
+        """Hedged antecedent memberships of every rule slot, [B, R, S] (unused slots are 1)."""
+        Me = np.concatenate([M, np.ones((M.shape[0], 1))], axis=1)
+        G = Me[:, self.ant_idx]
+        if self._has_hedges:
+            G = G**self.power_in
+            G = np.where(self.negate, 1.0 - G, G) ** self.power_out
+        return G
+
+    def _strengths(self, G: Array) -> Array:
+        if self.conjunction == "min":
+            w = G.min(axis=2)
+        elif self.conjunction == "product":
+            w = G.prod(axis=2)
+        else:
+            e = np.exp(-self.softmin_k * G) * self.used
+            w = (G * e).sum(axis=2) / e.sum(axis=2)
+        if self._any_or:
+            Gu = np.where(self.used, G, 0.0)
+            if self.disjunction == "max":
+                d = Gu.max(axis=2)
+            else:
+                d = 1.0 - (1.0 - Gu).prod(axis=2)
+            w = np.where(self.is_or, d, w)
+        return w
+
+    def _weigh(self, w: Array) -> Array:
+        return w * self.weights if self._weighted else w
+
+    def strengths(self, X) -> Array:
+        """Rule strengths [B, R] (or [R] for a single state)."""
+        Xp, single = self._prepare(X)
+        w = self._weigh(self._strengths(self._slots(self.memberships(Xp))))
+        return w[0] if single else w
+
+    def evaluate(self, X) -> Evaluation:
+        """Outputs, rule strengths, memberships and the fired mask of a batch."""
+        Xp, _ = self._prepare(X)
+        M = self.memberships(Xp)
+        w = self._weigh(self._strengths(self._slots(M)))
+        Y = np.empty((Xp.shape[0], self.n_outputs))
+        F = np.empty((Xp.shape[0], self.n_outputs), dtype=bool)
+        for o in self.outputs:
+            Y[:, o.index], F[:, o.index] = o.evaluate(self.params, Xp, w)
+        return Evaluation(Y, w, M, F)
+
+    def __call__(self, X) -> Array:
+        """Outputs [B, n_outputs] (or [n_outputs] for a single state)."""
+        X = np.asarray(X, dtype=float)
+        Y = self.evaluate(X).outputs
+        return Y[0] if X.ndim == 1 else Y
+
+    # -- gradients ------------------------------------------------------------------------------
+    def _slot_jacobian(self, G: Array, w_raw: Array) -> Array:
+        """∂w_r/∂G_rs before the rule weight, [B, R, S]."""
+        B, R, S = G.shape
+        if self.conjunction == "min":
+            J = np.zeros_like(G)
+            np.put_along_axis(J, np.argmin(G, axis=2)[:, :, None], 1.0, axis=2)
+        elif self.conjunction == "product":
+            J = _exclusive_products(G)
+        else:
+            k = self.softmin_k
+            e = np.exp(-k * G) * self.used
+            se = e.sum(axis=2, keepdims=True)
+            J = e * (1.0 - k * (G - w_raw[:, :, None])) / se
+        if self._any_or:
+            Gu = np.where(self.used, G, 0.0)
+            if self.disjunction == "max":
+                Jd = np.zeros_like(G)
+                np.put_along_axis(Jd, np.argmax(Gu, axis=2)[:, :, None], 1.0, axis=2)
+            else:
+                Jd = _exclusive_products(1.0 - Gu)
+            J = np.where(self.is_or[None, :, None], Jd, J)
+        return J * self.used
+
+    def gradient(self, X) -> Gradient:
+        """Outputs with ∂y/∂params [B, n_out, n_params] and ∂y/∂x [B, n_out, n_in].
+
+        Analytic, through the defuzzifier, the rule weights, the connective, the hedges and the
+        membership functions. Grid defuzzifiers other than the centroid are piecewise constant
+        and raise ``NotImplementedError``.
+        """
+        Xraw = np.asarray(X, dtype=float)
+        Xp, _ = self._prepare(X)
+        B = Xp.shape[0]
+        M = self.memberships(Xp)
+        Me = np.concatenate([M, np.ones((B, 1))], axis=1)
+        G0 = Me[:, self.ant_idx]  # before hedges
+        G = self._slots(M)
+        w_raw = self._strengths(G)
+        w = self._weigh(w_raw)
+        dG = self._hedge_jacobian(G0) if self._has_hedges else 1.0
+        J = self._slot_jacobian(G, w_raw) * dG * self.weights[None, :, None]  # ∂w_r/∂G0_rs
+        d_theta = np.zeros((B, self.n_outputs, self.params.size))
+        d_x = np.zeros((B, self.n_outputs, self.n_inputs))
+        Y = np.empty((B, self.n_outputs))
+        F = np.empty((B, self.n_outputs), dtype=bool)
+        inside = ((Xraw.reshape(B, -1) >= self.lo) & (Xraw.reshape(B, -1) <= self.hi)).astype(float)
+        for o in self.outputs:
+            y, f, dy_dw, dy_dx_direct = o.gradient(self.params, Xp, w, d_theta[:, o.index])
+            Y[:, o.index], F[:, o.index] = y, f
+            # ∂y/∂M_t = Σ_slots ∂y/∂w_r ∂w_r/∂G0_rs [slot is term t]
+            dy_dM = (dy_dw[:, :, None] * J).reshape(B, -1) @ self._scatter  # [B, n_terms]
+            for block, vars_ in zip(self.blocks, self._block_vars, strict=False):
+                P = block.params(self.params)
+                xs = Xp[:, vars_]
+                g = dy_dM[:, block.cols]
+                d_theta[:, o.index, block.param_slice] += (
+                    g[:, :, None] * block.family.d_params(xs, P)
+                ).reshape(B, -1)
+                dx_terms = g * block.family.d_x(xs, P)
+                np.add.at(d_x[:, o.index], (slice(None), vars_), dx_terms)
+            d_x[:, o.index] += dy_dx_direct
+        d_x *= inside[:, None, :]
+        return Gradient(Y, w, M, F, d_params=d_theta, d_inputs=d_x)
+
+    def _hedge_jacobian(self, G0: Array) -> Array:
+        """∂(hedged slot)/∂(membership), [B, R, S]; √ at 0 has slope 0 here (one-sided)."""
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inner = G0**self.power_in
+            d_inner = self.power_in * np.where(G0 > 0, G0 ** (self.power_in - 1.0), 0.0)
+            d_inner = np.where(self.power_in == 1.0, 1.0, d_inner)
+            mid = np.where(self.negate, 1.0 - inner, inner)
+            d_out = self.power_out * np.where(mid > 0, mid ** (self.power_out - 1.0), 0.0)
+            d_out = np.where(self.power_out == 1.0, 1.0, d_out)
+        return d_out * np.where(self.negate, -1.0, 1.0) * d_inner
+
+
+def _exclusive_products(G: Array) -> Array:
+    """Π_{k≠s} G_k for each slot s along the last axis (no division, exact at zeros)."""
+    S = G.shape[-1]
+    left = np.ones_like(G)
+    right = np.ones_like(G)
+    for s in range(1, S):
+        left[..., s] = left[..., s - 1] * G[..., s - 1]
+        right[..., S - 1 - s] = right[..., S - s] * G[..., S - s]
+    return left * right
+
+
+def _check_valid(rb: RuleBase) -> None:
+    """Raise RulebaseError if the rulebase is not valid (the loader's semantic checks)."""
+    try:
+        from fuzzyrl.fuzzy.validate import problems
+    except ImportError:  # pragma: no cover - validate.py is part of the package
+        return
+    found = problems(rb)
+    if found:
+        raise RulebaseError(found)
