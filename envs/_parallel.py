@@ -1,0 +1,124 @@
+"""The PettingZoo bookkeeping shared by the tileworld and sensor-allocation envs."""
+
+from __future__ import annotations
+
+import copy
+from abc import abstractmethod
+from typing import Any, Generic, TypeVar
+
+import gymnasium
+import numpy as np
+import numpy.typing as npt
+from pettingzoo import ParallelEnv
+
+ActionT = TypeVar("ActionT")
+Observation = dict[str, np.ndarray]
+
+
+class PotentialParallelEnv(ParallelEnv[str, Observation, ActionT], Generic[ActionT]):
+    """A ParallelEnv of identical agents that live for ``max_cycles`` steps (no termination).
+
+    Subclasses build the world in :meth:`_reset_world`, advance it in :meth:`_step_world`
+    (returning one reward per agent, in ``possible_agents`` order), describe one agent's view in
+    :meth:`_observe` and draw the world in :meth:`_draw`. Randomness comes only from ``self.rng``,
+    a ``numpy.random.Generator`` re-created by ``reset(seed=...)``.
+    """
+
+    metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "is_parallelizable": True}
+
+    def __init__(
+        self,
+        agent_prefix: str,
+        n_agents: int,
+        observation_space: gymnasium.spaces.Dict,
+        action_space: gymnasium.spaces.Space[ActionT],
+        max_cycles: int,
+        render_mode: str | None,
+    ) -> None:
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"unsupported render_mode {render_mode!r}")
+        self.possible_agents = [f"{agent_prefix}_{i}" for i in range(n_agents)]
+        self.agents: list[str] = []
+        self.max_cycles = max_cycles
+        self.render_mode = render_mode
+        self.rng = np.random.default_rng()
+        self.cycle = 0
+        self.observation_spaces = {
+            a: copy.deepcopy(observation_space) for a in self.possible_agents
+        }
+        self.action_spaces = {a: copy.deepcopy(action_space) for a in self.possible_agents}
+
+    def observation_space(self, agent: str) -> gymnasium.spaces.Dict:
+        """The (per-agent, fixed) observation space."""
+        return self.observation_spaces[agent]
+
+    def action_space(self, agent: str) -> gymnasium.spaces.Space[ActionT]:
+        """The (per-agent, fixed) action space."""
+        return self.action_spaces[agent]
+
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, Observation], dict[str, dict[str, Any]]]:
+        """Start an episode; ``seed`` re-creates the generator, otherwise it continues."""
+        if seed is not None:
+            self.rng = np.random.default_rng(seed)
+        self.agents = list(self.possible_agents)
+        self.cycle = 0
+        self._reset_world()
+        return self._observations(), {agent: {} for agent in self.agents}
+
+    def step(
+        self, actions: dict[str, ActionT]
+    ) -> tuple[
+        dict[str, Observation],
+        dict[str, float],
+        dict[str, bool],
+        dict[str, bool],
+        dict[str, dict[str, Any]],
+    ]:
+        """Apply every live agent's action at once (all agents must act)."""
+        missing = set(self.agents) - set(actions)
+        if missing:
+            raise ValueError(f"no action for {sorted(missing)}")
+        rewards = self._step_world([actions[agent] for agent in self.possible_agents])
+        self.cycle += 1
+        truncated = self.cycle >= self.max_cycles
+        observations = self._observations()
+        agents = self.agents
+        if truncated:
+            self.agents = []
+        return (
+            observations,
+            {agent: float(rewards[i]) for i, agent in enumerate(agents)},
+            dict.fromkeys(agents, False),
+            dict.fromkeys(agents, truncated),
+            {agent: {} for agent in agents},
+        )
+
+    def render(self) -> npt.NDArray[np.uint8] | None:
+        """An ``rgb_array`` frame of the world (``render_mode="rgb_array"``), else None."""
+        if self.render_mode is None:
+            return None
+        return self._draw()
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+    def _observations(self) -> dict[str, Observation]:
+        return {agent: self._observe(i) for i, agent in enumerate(self.possible_agents)}
+
+    @abstractmethod
+    def _reset_world(self) -> None:
+        """Draw the starting world from ``self.rng``."""
+
+    @abstractmethod
+    def _step_world(self, actions: list[ActionT]) -> npt.NDArray[np.float64]:
+        """Advance the world one step; return the agents' rewards."""
+
+    @abstractmethod
+    def _observe(self, index: int) -> Observation:
+        """Observation of agent ``index``."""
+
+    @abstractmethod
+    def _draw(self) -> npt.NDArray[np.uint8]:
+        """An ``rgb_array`` frame."""
