@@ -1,0 +1,663 @@
+"""Rulebase files: load (with located errors), validate, and dump keeping comments and key order.
+
+The file format (a JSON Schema for editors ships as ``fuzzyrl/schema/rulebase.schema.json``)::
+
+    # yaml-language-server: $schema=../schema/rulebase.schema.json
+    name: tipping                      # optional: defaults to the file's stem
+    description: the classic tipping problem
+    inputs:
+      service:
+        range: [0, 10]
+        terms:
+          poor: triangle 0 0 5         # shape, then its parameters (fuzzylite's FLL order)
+          good: triangle 5 10 10
+    outputs:
+      tip:
+        range: [0, 25]
+        default: 12.5                  # optional: the midpoint of the range when omitted
+        terms: {low: triangle 0 0 13, high: triangle 13 25 25}
+    operators: {conjunction: min, defuzzifier: centroid}   # optional: these are the defaults
+    rules:
+      - if service is poor then tip is low
+      - if service is good then tip is high with 0.8
+
+Loading reads the text with ruamel.yaml in round-trip mode, so every key and value knows its line
+and column. Nothing in a file is ever executed: YAML tags (``!!python/object`` or any other) and
+aliases are refused before anything is constructed, rule strings are parsed by
+:mod:`fuzzyrl.io.rule_grammar`, and term strings by a number pattern. Every problem found is
+collected and raised together as one :class:`~fuzzyrl.errors.RulebaseError`, each problem naming
+``file:line:column``, what was expected there and, for a misspelt name, the nearest valid one.
+
+Dumping writes the current values into the document the rulebase was loaded from (kept in
+:attr:`RuleBase.document`): comments, key order and unchanged values stay as written; changed
+numbers are written compactly (the shortest form that reads back to the same float).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import os
+import re
+from collections.abc import Iterator
+from dataclasses import replace
+from io import StringIO
+from pathlib import Path as FilePath
+from typing import Any
+
+from ruamel.yaml import YAML
+from ruamel.yaml.comments import CommentedMap, CommentedSeq
+from ruamel.yaml.error import MarkedYAMLError, YAMLError
+from ruamel.yaml.events import (
+    AliasEvent,
+    CollectionStartEvent,
+    DocumentStartEvent,
+    ScalarEvent,
+)
+
+from fuzzyrl.errors import Problem, RulebaseError, did_you_mean
+from fuzzyrl.fuzzy.model import (
+    Location,
+    Operators,
+    Rule,
+    RuleBase,
+    Term,
+    Variable,
+)
+from fuzzyrl.fuzzy.validate import Finding, Path, findings, locate_findings
+from fuzzyrl.io.atomic import write_text_atomic
+from fuzzyrl.io.rule_grammar import RuleSyntaxError, parse_rule_spans
+
+#: the JSON Schema of the file format, shipped with the package.
+SCHEMA_PATH = FilePath(__file__).resolve().parent.parent / "schema" / "rulebase.schema.json"
+
+TOP_KEYS = ("name", "description", "inputs", "outputs", "operators", "rules")
+VARIABLE_KEYS = ("range", "terms", "default")
+OPERATOR_KEYS = tuple(Operators.__dataclass_fields__)
+
+_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?\Z")
+_YAML_TAG_PREFIX = "tag:yaml.org,2002:"
+
+
+def _yaml() -> YAML:
+    y = YAML(typ="rt")
+    y.indent(mapping=2, sequence=4, offset=2)
+    y.width = 4096  # never fold a long rule string
+    return y
+
+
+def _type_name(value: object) -> str:
+    if value is None:
+        return "nothing (null)"
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, int | float):
+        return "a number"
+    if isinstance(value, str):
+        return "a string"
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return "a list"
+    return f"a {type(value).__name__}"
+
+
+def _is_number(value: object) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
+
+
+def format_number(x: float) -> str:
+    """The shortest text that reads back to the same float (``-0.15``, ``10``, ``1e-06``)."""
+    text = repr(float(x))
+    return text[:-2] if text.endswith(".0") else text
+
+
+def format_term(term: Term) -> str:
+    """A term as its file string: ``"triangle -0.3 -0.15 0"``."""
+    return " ".join([term.shape, *(format_number(p) for p in term.params)])
+
+
+def format_rule(rule: Rule) -> str:
+    """A rule as its file string (its own ``text`` when that still says the same)."""
+    if rule.text:
+        try:
+            if parse_rule_spans(rule.text).rule == rule:
+                return rule.text
+        except RuleSyntaxError:
+            pass
+    ants = f" {rule.connective} ".join(
+        " ".join([a.variable, "is", *a.hedges, a.term]) for a in rule.antecedents
+    )
+    cons = " and ".join(f"{c.variable} is {c.term}" for c in rule.consequents)
+    weight = "" if rule.weight == 1.0 else f" with {format_number(rule.weight)}"
+    return f"if {ants} then {cons}{weight}"
+
+
+# -- reading --------------------------------------------------------------------------------
+def _read_text(source: str | os.PathLike[str], name: str) -> str:
+    data = FilePath(source).read_bytes()
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        line = data.count(b"\n", 0, err.start) + 1
+        col = err.start - (data.rfind(b"\n", 0, err.start) + 1) + 1
+        raise RulebaseError(
+            Problem(
+                Location(name, line, col),
+                f"not a text file (byte 0x{data[err.start]:02x} is not UTF-8): expected a "
+                "YAML rulebase",
+            )
+        ) from None
+
+
+def _yaml_error(err: MarkedYAMLError, name: str) -> Problem:
+    mark = err.problem_mark or err.context_mark
+    line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
+    problem = (err.problem or "").strip()
+    dup = re.match(r'found duplicate key "(.*?)"', problem)
+    if dup:
+        first = err.context_mark.line + 1 if err.context_mark else line
+        message = f"duplicate key '{dup.group(1)}' (in the mapping that starts on line {first})"
+    else:
+        context = (err.context or "").strip()
+        message = f"not valid YAML: {problem}" + (f" ({context})" if context else "")
+    return Problem(Location(name, line, col), message)
+
+
+def _scan(text: str, name: str) -> list[Problem]:
+    """Refuse tags, aliases and multiple documents, from the event stream (nothing constructed)."""
+    found: list[Problem] = []
+    documents = 0
+    for ev in _yaml().parse(text):
+        where = Location(name, ev.start_mark.line + 1, ev.start_mark.column + 1)
+        if isinstance(ev, DocumentStartEvent):
+            documents += 1
+            if documents == 2:
+                found.append(Problem(where, "a rulebase file holds one YAML document, not several"))
+        elif isinstance(ev, AliasEvent):
+            found.append(
+                Problem(
+                    where, f"YAML aliases (*{ev.anchor}) are not supported: write the value out"
+                )
+            )
+        elif isinstance(ev, ScalarEvent | CollectionStartEvent) and ev.tag is not None:
+            tag = str(ev.tag)
+            shown = "!!" + tag[len(_YAML_TAG_PREFIX) :] if tag.startswith(_YAML_TAG_PREFIX) else tag
+            found.append(
+                Problem(
+                    where,
+                    f"YAML tags such as '{shown}' are not allowed: a rulebase holds plain "
+                    "mappings, lists, strings and numbers (nothing is constructed from a tag)",
+                )
+            )
+    return found
+
+
+def _char_position(
+    lines: list[str], line: int, col: int, value: str, offset: int
+) -> tuple[int, int]:
+    """0-based (line, column) in the file of character ``offset`` of a string scalar.
+
+    Follows the scalar as written from its start (skipping an opening quote, folding line breaks
+    and indentation into one space); where the written text is not the value character for
+    character (escapes, block scalars) the scalar's start is returned.
+    """
+    start = (line, col)
+    if line >= len(lines):
+        return start
+    if lines[line][col : col + 1] in ("'", '"'):
+        col += 1
+    i = 0
+    while i < offset:
+        src = lines[line]
+        if col >= len(src.rstrip()):  # a line break folds into one space
+            if value[i] != " " or line + 1 >= len(lines):
+                return start
+            line += 1
+            col = len(lines[line]) - len(lines[line].lstrip())
+        elif src[col] != value[i]:
+            return start
+        else:
+            col += 1
+        i += 1
+    return line, col
+
+
+def _first_content_line(lines: list[str]) -> int:
+    """1-based number of the first line that is neither blank nor a comment (1 if none)."""
+    for i, text in enumerate(lines):
+        if text.strip() and not text.lstrip().startswith("#"):
+            return i + 1
+    return 1
+
+
+class _Reader:
+    """Walks a round-trip document, building the model and collecting located problems.
+
+    A part that cannot be read is recorded in ``broken``; semantic findings about it, or that only
+    follow from it (a rule naming a term of a variable that could not be read), are dropped so
+    that each mistake is reported once.
+    """
+
+    def __init__(self, name: str, text: str, doc: CommentedMap):
+        self.name = name
+        self.lines = text.splitlines()
+        self.doc = doc
+        self.problems: list[Problem] = []
+        self.broken: list[Path] = []
+
+    # -- locations ----------------------------------------------------------------------------
+    def locate(self, path: Path, offset: int | None = None) -> Location:
+        """File location of the node at ``path`` (of its deepest existing ancestor if missing).
+
+        A mapping is located at its key, anything else at its value; ``offset`` is a character
+        offset inside a string value.
+        """
+        node: Any = self.doc
+        line, col = node.lc.line, node.lc.col
+        for step in path:
+            if isinstance(node, CommentedMap) and step in node:
+                value = node[step]
+                line, col = (
+                    node.lc.key(step) if isinstance(value, CommentedMap) else node.lc.value(step)
+                )
+            elif isinstance(node, CommentedSeq) and isinstance(step, int) and step < len(node):
+                value = node[step]
+                line, col = node.lc.item(step)
+            else:
+                break
+            node = value
+        if offset is not None and isinstance(node, str):
+            line, col = _char_position(self.lines, line, col, node, offset)
+        return Location(self.name, line + 1, col + 1)
+
+    def fail(
+        self, path: Path, message: str, offset: int | None = None, broken: Path | None = None
+    ) -> None:
+        self.problems.append(Problem(self.locate(path, offset), message))
+        self.broken.append(path if broken is None else broken)
+
+    def follows_broken(self, finding: Finding) -> bool:
+        paths = (finding.path, *finding.refers)
+        return any(p[: len(b)] == b for b in self.broken for p in paths)
+
+    # -- values -------------------------------------------------------------------------------
+    def mapping(self, path: Path, node: object, what: str, keys: tuple[str, ...] = ()) -> bool:
+        """Whether ``node`` is a mapping; with ``keys``, its unknown keys are reported."""
+        if not isinstance(node, CommentedMap):
+            self.fail(path, f"{what} must be a mapping, got {_type_name(node)}")
+            return False
+        for key in node if keys else ():
+            if key not in keys:
+                line, col = node.lc.key(key)
+                self.problems.append(
+                    Problem(
+                        Location(self.name, line + 1, col + 1),
+                        f"unknown key {key!r} in {what}" + did_you_mean(str(key), keys),
+                    )
+                )
+        return True
+
+    def number(self, path: Path, value: object, what: str, broken: Path | None = None) -> float:
+        if not _is_number(value):
+            self.fail(path, f"{what} must be a number, got {_type_name(value)}", broken=broken)
+            return math.nan
+        return float(value)  # type: ignore[arg-type]
+
+    def string(self, path: Path, value: object, what: str) -> str | None:
+        if not isinstance(value, str):
+            self.fail(path, f"{what} must be a string, got {_type_name(value)}")
+            return None
+        return value
+
+    def names(self, path: Path, node: CommentedMap, what: str) -> Iterator[str]:
+        """The keys of ``node`` that are strings (others reported)."""
+        for key in node:
+            if isinstance(key, str):
+                yield key
+            else:
+                line, col = node.lc.key(key)
+                self.problems.append(
+                    Problem(
+                        Location(self.name, line + 1, col + 1),
+                        f"{what} name must be a string, got {_type_name(key)} ({key!r})",
+                    )
+                )
+                self.broken.append((*path, str(key)))
+
+    # -- parts --------------------------------------------------------------------------------
+    def term(self, path: Path, name: str, value: object) -> Term:
+        where = self.locate(path)
+        text = self.string(path, value, f"term '{name}' ('shape p1 p2 ...')")
+        if text is None:
+            return Term(name, "", (), where)
+        words = list(re.finditer(r"\S+", text))
+        if not words:
+            self.fail(path, f"term '{name}' is empty: expected 'shape p1 p2 ...'")
+            return Term(name, "", (), where)
+        params = []
+        for i, word in enumerate(words[1:], start=1):
+            if not _NUMBER.match(word.group()):
+                self.fail(
+                    path,
+                    f"expected a number (parameter {i} of term '{name}'), got '{word.group()}'",
+                    word.start(),
+                )
+                return Term(name, words[0].group(), (), where)
+            params.append(float(word.group()))
+        return Term(name, words[0].group(), tuple(params), where)
+
+    def range(self, path: Path, node: CommentedMap, name: str) -> tuple[float, ...]:
+        rpath = (*path, "range")
+        if "range" not in node:
+            self.fail(rpath, f"variable '{name}' needs a range: [lo, hi]")
+            return (math.nan, math.nan)
+        value = node["range"]
+        if not isinstance(value, list) or len(value) != 2:
+            got = f"{len(value)} items" if isinstance(value, list) else _type_name(value)
+            self.fail(rpath, f"range of '{name}' must be a list of two numbers [lo, hi], got {got}")
+            return (math.nan, math.nan)
+        return tuple(
+            self.number((*rpath, i), v, f"range bound of '{name}'", broken=rpath)
+            for i, v in enumerate(value)
+        )
+
+    def variable(self, section: str, name: str, node: object) -> Variable:
+        path: Path = (section, name)
+        where = self.locate(path)
+        if not self.mapping(path, node, f"variable '{name}'", VARIABLE_KEYS):
+            return Variable(name, (math.nan, math.nan), (), None, where)
+        assert isinstance(node, CommentedMap)
+        rng = self.range(path, node, name)
+        default = None
+        if node.get("default") is not None:
+            default = self.number((*path, "default"), node["default"], f"default of '{name}'")
+        terms: list[Term] = []
+        tpath = (*path, "terms")
+        if "terms" not in node:
+            self.fail(tpath, f"variable '{name}' needs terms: {{NAME: 'shape p1 p2 ...', ...}}")
+        elif self.mapping(tpath, node["terms"], f"the terms of '{name}'"):
+            tnode = node["terms"]
+            terms = [self.term((*tpath, t), t, tnode[t]) for t in self.names(tpath, tnode, "term")]
+        return Variable(name, rng, tuple(terms), default, where)  # type: ignore[arg-type]
+
+    def variables(self, section: str) -> tuple[Variable, ...]:
+        path: Path = (section,)
+        if section not in self.doc:
+            self.fail(path, f"missing '{section}': a mapping of {section[:-1]} variables")
+            return ()
+        node = self.doc[section]
+        if not self.mapping(path, node, f"'{section}'"):
+            return ()
+        return tuple(self.variable(section, v, node[v]) for v in self.names(path, node, "variable"))
+
+    def operators(self) -> Operators:
+        node = self.doc.get("operators")
+        if node is None or not self.mapping(("operators",), node, "'operators'", OPERATOR_KEYS):
+            return Operators()
+        values: dict[str, Any] = {}
+        for key in OPERATOR_KEYS:
+            if key not in node:
+                continue
+            path: Path = ("operators", key)
+            value = node[key]
+            if key == "softmin_k":
+                values[key] = self.number(path, value, "softmin_k")
+            elif key == "resolution":
+                if isinstance(value, int) and not isinstance(value, bool):
+                    values[key] = int(value)
+                else:
+                    self.fail(path, f"resolution must be an integer, got {_type_name(value)}")
+            elif self.string(path, value, key) is not None:
+                values[key] = str(value)
+        return Operators(**{k: v for k, v in values.items() if ("operators", k) not in self.broken})
+
+    def rules(self) -> tuple[Rule, ...]:
+        path: Path = ("rules",)
+        if "rules" not in self.doc:
+            self.fail(path, "missing 'rules': a list of rule strings 'if ... then ...'")
+            return ()
+        node = self.doc["rules"]
+        if not isinstance(node, CommentedSeq):
+            self.fail(path, f"'rules' must be a list of rule strings, got {_type_name(node)}")
+            return ()
+        rules = []
+        for i, item in enumerate(node):
+            text = self.string((*path, i), item, "a rule ('if ... then ...')")
+            if text is None:
+                continue
+            try:
+                parsed = parse_rule_spans(text)
+            except RuleSyntaxError as err:
+                self.fail((*path, i), err.message, err.offset)
+                continue
+            rules.append(replace(parsed.rule, where=self.locate((*path, i))))
+        if node and not rules:
+            self.broken.append(path)
+        return tuple(rules)
+
+    def rulebase(self) -> RuleBase:
+        self.mapping((), self.doc, "a rulebase", TOP_KEYS)
+        name = self.doc.get("name", FilePath(self.name).stem)
+        name = self.string(("name",), name, "name") or ""
+        description = self.string(("description",), self.doc.get("description", ""), "description")
+        return RuleBase(
+            name=name,
+            inputs=self.variables("inputs"),
+            outputs=self.variables("outputs"),
+            rules=self.rules(),
+            operators=self.operators(),
+            description=description or "",
+            source=self.name,
+            document=self.doc,
+        )
+
+
+def _parse_document(text: str, name: str) -> CommentedMap:
+    """The round-trip document of ``text``, refusing tags, aliases and non-mappings."""
+    try:
+        problems = _scan(text, name)
+        if problems:
+            raise RulebaseError(problems)
+        doc = _yaml().load(text)
+    except MarkedYAMLError as err:
+        raise RulebaseError(_yaml_error(err, name)) from None
+    except YAMLError as err:  # the reader's errors (control characters) carry no mark
+        raise RulebaseError(Problem(Location(name, 1, 1), f"not valid YAML: {err}")) from None
+    except RecursionError:
+        raise RulebaseError(
+            Problem(Location(name, 1, 1), "not a rulebase: nested too deeply")
+        ) from None
+    expected = f"a rulebase: a mapping with keys {', '.join(TOP_KEYS)}"
+    where = Location(name, _first_content_line(text.splitlines()), 1)
+    if doc is None:
+        raise RulebaseError(Problem(where, f"empty file: expected {expected}"))
+    if not isinstance(doc, CommentedMap):
+        raise RulebaseError(Problem(where, f"expected {expected}; got {_type_name(doc)}"))
+    return doc
+
+
+def load_rulebase(source: str | os.PathLike[str], text: str | None = None) -> RuleBase:
+    """Load and validate a rulebase file.
+
+    Parameters
+    ----------
+    source
+        Path of the YAML file; when ``text`` is given, only the name shown in messages.
+    text
+        The file's contents, if already read.
+
+    Returns
+    -------
+    RuleBase
+        With source locations on its variables, terms and rules, and the round-trip document in
+        :attr:`~fuzzyrl.fuzzy.model.RuleBase.document` (for :func:`dump_rulebase`).
+
+    Raises
+    ------
+    RulebaseError
+        Listing every problem found, each as ``file:line:column: message``.
+    OSError
+        If the file cannot be read.
+    """
+    name = os.fspath(source)
+    if text is None:
+        text = _read_text(source, name)
+    reader = _Reader(name, text, _parse_document(text, name))
+    rb = reader.rulebase()
+    semantic = [f for f in findings(rb) if not reader.follows_broken(f)]
+    problems = reader.problems + locate_findings(semantic, reader.locate)
+    if problems:
+        unique = dict.fromkeys(problems)
+        raise RulebaseError(sorted(unique, key=lambda p: (p.where.line, p.where.column)))
+    return rb
+
+
+# -- dumping --------------------------------------------------------------------------------
+def _yaml_number(x: float) -> int | float:
+    """A number as YAML should show it: integral values without a fraction."""
+    x = float(x)
+    return int(x) if x.is_integer() and abs(x) < 2**53 else x
+
+
+def _words(value: object) -> object:
+    """What a scalar says, for comparisons: numbers by value, strings word by word."""
+    if _is_number(value):
+        return float(value)  # type: ignore[arg-type]
+    if isinstance(value, str):
+        return tuple(float(w) if _NUMBER.match(w) else w for w in value.split())
+    return value
+
+
+def _set(node: CommentedMap, key: str, value: object) -> None:
+    """Set ``node[key]`` unless it already says the same (so that unchanged text stays as is)."""
+    if key not in node or _words(node[key]) != _words(value):
+        node[key] = value
+
+
+def _child(node: CommentedMap, key: str) -> CommentedMap:
+    if not isinstance(node.get(key), CommentedMap):
+        node[key] = CommentedMap()
+    return node[key]
+
+
+def _drop_others(node: CommentedMap, keep: tuple[str, ...]) -> None:
+    for key in [k for k in node if k not in keep]:
+        del node[key]
+
+
+def _sync_range(node: CommentedMap, rng: tuple[float, ...]) -> None:
+    values = [_yaml_number(x) for x in rng]
+    old = node.get("range")
+    if isinstance(old, CommentedSeq) and len(old) == len(values):
+        for i, v in enumerate(values):
+            if _words(old[i]) != _words(v):
+                old[i] = v
+    else:
+        seq = CommentedSeq(values)
+        seq.fa.set_flow_style()
+        node["range"] = seq
+
+
+def _sync_variables(doc: CommentedMap, section: str, variables: tuple[Variable, ...]) -> None:
+    node = _child(doc, section)
+    _drop_others(node, tuple(v.name for v in variables))
+    for var in variables:
+        vnode = _child(node, var.name)
+        _sync_range(vnode, var.range)
+        if var.default is None:
+            vnode.pop("default", None)
+        else:
+            _set(vnode, "default", _yaml_number(var.default))
+        terms = _child(vnode, "terms")
+        _drop_others(terms, var.term_names)
+        for term in var.terms:
+            _set(terms, term.name, format_term(term))
+
+
+def _sync_operators(doc: CommentedMap, ops: Operators) -> None:
+    defaults = Operators()
+    node = doc.get("operators")
+    for key in OPERATOR_KEYS:
+        value = getattr(ops, key)
+        if key == "softmin_k":
+            value = _yaml_number(value)
+        if isinstance(node, CommentedMap) and key in node:
+            _set(node, key, value)
+        elif value != getattr(defaults, key):
+            if not isinstance(node, CommentedMap):
+                node = doc["operators"] = CommentedMap()
+            node[key] = value
+
+
+def _sync_rules(doc: CommentedMap, rules: tuple[Rule, ...]) -> None:
+    texts = [format_rule(r) for r in rules]
+    node = doc.get("rules")
+    if not isinstance(node, CommentedSeq):
+        node = doc["rules"] = CommentedSeq()
+    for i, text in enumerate(texts):
+        if i >= len(node):
+            node.append(text)
+        elif _words(node[i]) != _words(text):
+            node[i] = text
+    del node[len(texts) :]
+
+
+def _schema_reference(path: str | os.PathLike[str] | None) -> str:
+    """Where the schema is, relative to the file being written (for editors)."""
+    start = os.path.dirname(os.path.abspath(path)) if path is not None else os.getcwd()
+    try:
+        return os.path.relpath(SCHEMA_PATH, start).replace(os.sep, "/")
+    except ValueError:  # another drive
+        return SCHEMA_PATH.as_uri()
+
+
+def to_document(rb: RuleBase, path: str | os.PathLike[str] | None = None) -> CommentedMap:
+    """The round-trip document of ``rb``: its loaded document updated, or a fresh one.
+
+    Unchanged values keep their text; changed ones are rewritten (numbers compactly); variables,
+    terms and rules that are gone are removed and new ones appended. ``rb.document`` itself is
+    not modified.
+    """
+    if isinstance(rb.document, CommentedMap):
+        doc = copy.deepcopy(rb.document)
+    else:
+        doc = CommentedMap()
+        doc.yaml_set_start_comment(f"yaml-language-server: $schema={_schema_reference(path)}")
+    _set(doc, "name", rb.name)
+    if rb.description:
+        _set(doc, "description", rb.description)
+    else:
+        doc.pop("description", None)
+    _sync_variables(doc, "inputs", rb.inputs)
+    _sync_variables(doc, "outputs", rb.outputs)
+    _sync_operators(doc, rb.operators)
+    _sync_rules(doc, rb.rules)
+    return doc
+
+
+def dump_rulebase(rb: RuleBase, path: str | os.PathLike[str] | None = None) -> str:
+    """The YAML text of ``rb``, written atomically to ``path`` if one is given.
+
+    A rulebase loaded from a file keeps that file's comments, key order and unchanged values
+    (see :func:`to_document`); one built in Python gets the standard layout, with a
+    ``yaml-language-server`` schema line. Indentation is two spaces, list items indented.
+
+    Parameters
+    ----------
+    rb
+        The rulebase (not validated here: dump what you have, validate when loading).
+    path
+        Where to write; the directory must exist.
+
+    Returns
+    -------
+    str
+        The YAML text.
+    """
+    buf = StringIO()
+    _yaml().dump(to_document(rb, path), buf)
+    text = buf.getvalue()
+    if path is not None:
+        write_text_atomic(path, text)
+    return text
