@@ -171,7 +171,7 @@ def _check_variable(rb: RuleBase, section: str, var: Variable) -> Iterator[Findi
         if not _finite(var.default) or not rng[0] <= var.default <= rng[1]:
             yield Finding(
                 (*path, "default"),
-                f"default {var.default!r} of '{var.name}' must be a number inside its range "
+                f"default {_fmt(var.default)} of '{var.name}' must be a number inside its range "
                 f"[{_fmt(rng[0])}, {_fmt(rng[1])}]",
             )
     if section == "inputs" and var.default is not None:

@@ -407,7 +407,7 @@ class _Reader:
                 if isinstance(value, int) and not isinstance(value, bool):
                     values[key] = int(value)
                 else:
-                    self.fail(path, f"resolution must be an integer, got {_type_name(value)}")
+                    self.fail(path, f"resolution must be an integer, got {value!r}")
             elif self.string(path, value, key) is not None:
                 values[key] = str(value)
         return Operators(**{k: v for k, v in values.items() if ("operators", k) not in self.broken})
@@ -437,7 +437,7 @@ class _Reader:
         return tuple(rules)
 
     def rulebase(self) -> RuleBase:
-        self.mapping((), self.doc, "a rulebase", TOP_KEYS)
+        self.mapping((), self.doc, "the rulebase", TOP_KEYS)
         name = self.doc.get("name", FilePath(self.name).stem)
         name = self.string(("name",), name, "name") or ""
         description = self.string(("description",), self.doc.get("description", ""), "description")

@@ -198,7 +198,7 @@ def test_default_inside_range_and_only_on_outputs() -> None:
     rb = _base()
     out = replace(rb.outputs[0], default=2.0)
     assert _messages(rb.replace(outputs=(out,))) == [
-        "default 2.0 of 'y' must be a number inside its range [-1, 1]"
+        "default 2 of 'y' must be a number inside its range [-1, 1]"
     ]
     assert _messages(rb.replace(outputs=(replace(out, default=None),))) == []
     inp = replace(rb.inputs[0], default=1.0)
