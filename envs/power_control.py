@@ -236,7 +236,8 @@ class PowerControlEnv(gym.Env[FloatArray, npt.NDArray[np.float32]]):
 
     ## Starting State
 
-    An empty buffer (ours) and i_0 drawn from the interference law.
+    An empty buffer (ours) and i_0 drawn from the interference law; ``reset(options=...)`` with
+    keys ``"backlog"`` and/or ``"interference"`` sets them.
 
     ## Episode End
 
@@ -323,10 +324,15 @@ class PowerControlEnv(gym.Env[FloatArray, npt.NDArray[np.float32]]):
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[FloatArray, dict[str, Any]]:
-        """Empty the buffer and draw the first interference."""
+        """Empty the buffer and draw the first interference.
+
+        ``options={"backlog": b, "interference": i}`` starts from ``(b, i)`` instead (either key
+        may be left out).
+        """
         super().reset(seed=seed)
-        self._backlog = 0
-        self._interference = self._draw_interference()
+        options = options or {}
+        self._backlog = int(options.get("backlog", 0))
+        self._interference = float(options.get("interference", self._draw_interference()))
         self._steps = 0
         self._total_cost = 0.0
         return self._obs(), {"average_cost": 0.0}
@@ -355,6 +361,18 @@ class PowerControlEnv(gym.Env[FloatArray, npt.NDArray[np.float32]]):
             "sent": sent,
         }
         return self._obs(), -cost, False, self._steps >= self.max_episode_steps, info
+
+
+def simulate_average_cost(env: PowerControlEnv, policy: Policy, n_steps: int, seed: int) -> float:
+    """Average cost per slot of ``policy`` over ``n_steps`` slots from ``env.reset(seed=seed)``."""
+    obs, _ = env.reset(seed=seed)
+    total = 0.0
+    for _ in range(n_steps):
+        obs, reward, _, truncated, _ = env.step(policy(obs))
+        total -= reward
+        if truncated:
+            obs, _ = env.reset()
+    return total / n_steps
 
 
 def level_index(levels: FloatArray, interference: float) -> int:
