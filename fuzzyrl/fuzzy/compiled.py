@@ -40,6 +40,7 @@ Edge cases (documented behaviour)
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -117,8 +118,12 @@ class _Output:
         self.default = float(var.default) if var.default is not None else 0.5 * (self.lo + self.hi)
         self.defuzzifier = ops.defuzzifier
         n_in = len(rb.inputs)
-        # terms sorted by family; linear terms are their own block (n_in + 1 coefficients)
-        order = sorted(range(len(var.terms)), key=lambda i: var.terms[i].shape)
+        # terms sorted by family; linear terms are their own block (n_in + 1 coefficients), last,
+        # since term_values puts their columns after those of the other blocks
+        order = sorted(
+            range(len(var.terms)),
+            key=lambda i: (var.terms[i].shape == "linear", var.terms[i].shape),
+        )
         self.term_pos = {var.terms[i].name: k for k, i in enumerate(order)}
         self.blocks: list[_Block] = []
         self.linear: _Block | None = None
@@ -156,8 +161,24 @@ class _Output:
         # one-hot rule → term, for scatter-adds of gradients
         self.rule_term = np.zeros((len(self.rules), self.n_terms))
         self.rule_term[np.arange(len(self.rules)), self.cterm] = 1.0
+        # for each term block: which of this output's rules have their consequent in it
+        self.block_rules = []
+        for b in [*self.blocks, *([self.linear] if self.linear is not None else [])]:
+            sel = (self.cterm >= b.cols.start) & (self.cterm < b.cols.stop)
+            if sel.any():
+                self.block_rules.append((b, sel, self.cterm[sel] - b.cols.start))
+        self.all_rules_in_order = np.array_equal(self.rules, np.arange(len(rb.rules)))
         if self.defuzzifier in GRID_DEFUZZIFIERS:
             self._compile_grid(ops.resolution, ops.implication, ops.aggregation)
+
+    def refresh(self, theta: Array) -> None:
+        """Recompute what depends on the parameters only (called when they have changed)."""
+        if self.defuzzifier in GRID_DEFUZZIFIERS:
+            self.T = self.grid_terms(theta)
+        elif self.blocks:
+            self.centres = np.concatenate([b.family.centre(b.params(theta)) for b in self.blocks])
+            if self.linear is None:
+                self.rule_centres = self.centres[self.cterm]
 
     # -- grid (Mamdani) -------------------------------------------------------------------------
     def _compile_grid(self, resolution: int, implication: str, aggregation: str) -> None:
@@ -244,29 +265,30 @@ class _Output:
         return self.grid[k] + np.clip(t, 0.0, h)
 
     # -- rule-wise (weighted average, sum, LMOM) ----------------------------------------------
-    def term_values(self, theta: Array, X: Array) -> Array:
-        """z of each consequent term for the weighted average, [B or 1, n_terms]."""
-        parts = [b.family.centre(b.params(theta))[None, :] for b in self.blocks]
-        if self.linear is not None:
-            C = self.linear.params(theta)
-            parts.append(X @ C[:, :-1].T + C[:, -1])
-        B = X.shape[0]
-        return np.concatenate([np.broadcast_to(p, (B, p.shape[1])) for p in parts], axis=1)
-
     def rule_values(self, theta: Array, X: Array, ws: Array) -> tuple[Array, Array | None]:
-        """z_r [B, R_o] for this output's rules and, for LMOM, ∂z_r/∂w_r."""
+        """z_r [B or 1, R_o] for this output's rules and, for LMOM, ∂z_r/∂w_r."""
         if self.defuzzifier != "lmom":
-            return self.term_values(theta, X)[:, self.cterm], None
+            if self.linear is None:
+                return self.rule_centres[None, :], None
+            C = self.linear.params(theta)
+            B = X.shape[0]
+            terms = np.concatenate(
+                [np.broadcast_to(self.centres, (B, len(self.centres))), X @ C[:, :-1].T + C[:, -1]]
+                if self.blocks
+                else [X @ C[:, :-1].T + C[:, -1]],
+                axis=1,
+            )
+            return terms[:, self.cterm], None
+        if len(self.block_rules) == 1:  # the usual case: one family of consequent labels
+            b, _, local = self.block_rules[0]
+            mid, dmid, _ = b.family.cut_mid(b.params(theta)[local], ws, self.lo, self.hi)
+            return mid, dmid
         z = np.empty_like(ws)
         dz = np.empty_like(ws)
-        for b in self.blocks:
-            sel = (self.cterm >= b.cols.start) & (self.cterm < b.cols.stop)
-            if not sel.any():
-                continue
-            P = b.params(theta)[self.cterm[sel] - b.cols.start]
-            mid, dmid, _ = b.family.cut_mid(P, ws[:, sel], self.lo, self.hi)
-            z[:, sel] = mid
-            dz[:, sel] = dmid
+        for b, sel, local in self.block_rules:
+            z[:, sel], dz[:, sel], _ = b.family.cut_mid(
+                b.params(theta)[local], ws[:, sel], self.lo, self.hi
+            )
         return z, dz
 
     def evaluate(self, theta: Array, X: Array, w: Array) -> tuple[Array, Array]:
@@ -274,7 +296,7 @@ class _Output:
             B = X.shape[0]
             return np.full(B, self.default), np.zeros(B, dtype=bool)
         if self.defuzzifier in GRID_DEFUZZIFIERS:
-            T = self.grid_terms(theta)
+            T = self.T
             B = X.shape[0]
             chunk = max(1, _GRID_CHUNK_ELEMENTS // (T.size * max(len(self.used_terms), 1)))
             ys, fs = [], []
@@ -284,16 +306,16 @@ class _Output:
                 ys.append(y)
                 fs.append(f)
             return np.concatenate(ys), np.concatenate(fs)
-        ws = w[:, self.rules]
+        ws = w if self.all_rules_in_order else w.take(self.rules, axis=1)
         z, _ = self.rule_values(theta, X, ws)
-        num = (ws * z).sum(axis=1)
-        if self.defuzzifier == "wsum":
-            den = ws.sum(axis=1)
-            fired = den > 0.0
-            return np.where(fired, num, self.default), fired
-        den = ws.sum(axis=1)
+        num = ws @ z[0] if z.shape[0] == 1 else np.add.reduce(ws * z, axis=1)
+        den = np.add.reduce(ws, axis=1)
         fired = den > 0.0
-        return np.where(fired, num / np.where(fired, den, 1.0), self.default), fired
+        if np.count_nonzero(fired) == len(fired):
+            return (num if self.defuzzifier == "wsum" else num / den), fired
+        if self.defuzzifier != "wsum":
+            num = num / np.where(fired, den, 1.0)
+        return np.where(fired, num, self.default), fired
 
     # -- gradients ------------------------------------------------------------------------------
     def gradient(
@@ -312,6 +334,7 @@ class _Output:
             return self._grid_gradient(theta, X, w, d_theta, dy_dw, dy_dx)
         ws = w[:, self.rules]
         z, dz_dw = self.rule_values(theta, X, ws)
+        z = np.broadcast_to(z, ws.shape)
         den = ws.sum(axis=1)
         fired = den > 0.0
         if self.defuzzifier == "wsum":
@@ -328,33 +351,23 @@ class _Output:
         g_w[~fired] = 0.0
         g_z[~fired] = 0.0
         np.add.at(dy_dw, (slice(None), self.rules), g_w)
-        # parameters of the consequent terms
-        for b in self.blocks:
-            sel = (self.cterm >= b.cols.start) & (self.cterm < b.cols.stop)
-            if not sel.any():
+        # parameters of the consequent terms: Σ over the rules that use each term
+        for b, sel, local in self.block_rules:
+            onehot = np.zeros((len(local), b.n))
+            onehot[np.arange(len(local)), local] = 1.0
+            if b is self.linear:  # ∂z/∂c = (x, 1)
+                gt = g_z[:, sel] @ onehot  # [B, n_lin]
+                Xe = np.concatenate([X, np.ones((B, 1))], axis=1)
+                d_theta[:, b.param_slice] += (gt[:, :, None] * Xe[:, None, :]).reshape(B, -1)
+                dy_dx += gt @ b.params(theta)[:, :-1]
                 continue
-            local = self.cterm[sel] - b.cols.start
             P = b.params(theta)
             if self.defuzzifier == "lmom":
                 _, _, dP = b.family.cut_mid(P[local], ws[:, sel], self.lo, self.hi)
             else:
                 dP = _centre_jacobian(b, P)[local][None, :, :]
             contrib = g_z[:, sel, None] * dP  # [B, R_sel, p]
-            onehot = np.zeros((int(sel.sum()), b.n))
-            onehot[np.arange(len(local)), local] = 1.0
             d_theta[:, b.param_slice] += np.einsum("brk,rt->btk", contrib, onehot).reshape(B, -1)
-        if self.linear is not None:
-            b = self.linear
-            sel = (self.cterm >= b.cols.start) & (self.cterm < b.cols.stop)
-            if sel.any():
-                local = self.cterm[sel] - b.cols.start
-                Xe = np.concatenate([X, np.ones((B, 1))], axis=1)  # ∂z/∂c = (x, 1)
-                onehot = np.zeros((int(sel.sum()), b.n))
-                onehot[np.arange(len(local)), local] = 1.0
-                gt = g_z[:, sel] @ onehot  # [B, n_lin]
-                d_theta[:, b.param_slice] += (gt[:, :, None] * Xe[:, None, :]).reshape(B, -1)
-                C = b.params(theta)
-                dy_dx += gt @ C[:, :-1]
         return y, fired, dy_dw, dy_dx
 
     def _grid_gradient(self, theta, X, w, d_theta, dy_dw, dy_dx):
@@ -363,7 +376,7 @@ class _Output:
                 f"the '{self.defuzzifier}' defuzzifier is piecewise constant on its grid: "
                 "it has no gradient (use centroid, wavg, wsum or lmom)"
             )
-        T = self.grid_terms(theta)  # [n_t, G]
+        T = self.T  # [n_t, G]
         W, I = self._implicated(w, T)  # [B, n_u, G]
         m = self._aggregate(I)
         area = m @ self.v
@@ -526,6 +539,7 @@ class CompiledFIS:
             (self.power_in != 1.0).any() or (self.power_out != 1.0).any() or self.negate.any()
         )
         self._any_or = bool(self.is_or.any())
+        self._full_slots = bool(self.used.all())
         self._weighted = bool((self.weights != 1.0).any())
         # slot → term scatter matrix for gradients, [R*S, n_terms + 1]
         self._scatter = np.zeros((self.n_rules * S, self.n_terms + 1))
@@ -540,6 +554,7 @@ class CompiledFIS:
         ).astype(float)
         self.param_names = names
         self.initial_params = self.params.copy()
+        self._params_key: bytes | None = None
 
     # -- parameter access ---------------------------------------------------------------------
     def param_index(self, variable: str, term: str) -> slice:
@@ -565,45 +580,64 @@ class CompiledFIS:
         X = np.asarray(X, dtype=float)
         single = X.ndim == 1
         if single:
-            X = X[None, :]
+            X = X.reshape(1, -1)
         if X.ndim != 2 or X.shape[1] != self.n_inputs:
             raise InputError(
                 f"expected inputs of shape [B, {self.n_inputs}] "
                 f"({', '.join(self.rulebase.input_names)}), got {np.shape(X)}"
             )
-        if not np.isfinite(X).all():
-            row, col = np.argwhere(~np.isfinite(X))[0]
-            raise InputError(
-                f"input '{self.rulebase.input_names[col]}' is {X[row, col]} in row {row}: "
-                "inputs must be finite numbers"
-            )
-        return np.clip(X, self.lo, self.hi), single
+        if not math.isfinite(np.add.reduce(X, axis=None)):  # cheap; the slow check finds which
+            bad = np.argwhere(~np.isfinite(X))
+            if len(bad):
+                row, col = bad[0]
+                raise InputError(
+                    f"input '{self.rulebase.input_names[col]}' is {X[row, col]} in row {row}: "
+                    "inputs must be finite numbers"
+                )
+        return np.minimum(np.maximum(X, self.lo), self.hi), single
+
+    def _refresh(self) -> list:
+        """Per-term coefficients derived from :attr:`params`, recomputed only after they change."""
+        key = self.params.tobytes()
+        if key != self._params_key:
+            theta = self.params
+            self._prepared = [b.family.prepare(b.params(theta).copy()) for b in self.blocks]
+            for o in self.outputs:
+                o.refresh(theta)
+            self._params_key = key
+        return self._prepared
 
     def memberships(self, X: Array) -> Array:
         """μ of every input term, [B, n_terms] (columns: :attr:`term_keys`), of prepared inputs."""
+        prepared = self._refresh()
+        if len(self.blocks) == 1:
+            return self.blocks[0].family.value_prepared(
+                X.take(self._block_vars[0], axis=1), prepared[0]
+            )
         M = np.empty((X.shape[0], self.n_terms))
-        theta = self.params
-        for block, vars_ in zip(self.blocks, self._block_vars, strict=False):
-            M[:, block.cols] = block.family.value(X[:, vars_], block.params(theta))
+        for block, vars_, prep in zip(self.blocks, self._block_vars, prepared, strict=True):
+            M[:, block.cols] = block.family.value_prepared(X.take(vars_, axis=1), prep)
         return M
 
     def _slots(self, M: Array) -> Array:
         """Hedged antecedent memberships of every rule slot, [B, R, S] (unused slots are 1)."""
-        Me = np.concatenate([M, np.ones((M.shape[0], 1))], axis=1)
-        G = Me[:, self.ant_idx]
+        if not self._full_slots:
+            M = np.concatenate([M, np.ones((M.shape[0], 1))], axis=1)
+        G = M.take(self.ant_idx, axis=1)
         if self._has_hedges:
             G = G**self.power_in
             G = np.where(self.negate, 1.0 - G, G) ** self.power_out
         return G
 
     def _strengths(self, G: Array) -> Array:
+        """Rule strengths before rule weights, [B, R]."""
         if self.conjunction == "min":
-            w = G.min(axis=2)
+            w = np.minimum.reduce(G, axis=2)
         elif self.conjunction == "product":
-            w = G.prod(axis=2)
+            w = np.multiply.reduce(G, axis=2)
         else:
             e = np.exp(-self.softmin_k * G) * self.used
-            w = (G * e).sum(axis=2) / e.sum(axis=2)
+            w = np.add.reduce(G * e, axis=2) / np.add.reduce(e, axis=2)
         if self._any_or:
             Gu = np.where(self.used, G, 0.0)
             if self.disjunction == "max":
@@ -616,6 +650,19 @@ class CompiledFIS:
     def _weigh(self, w: Array) -> Array:
         return w * self.weights if self._weighted else w
 
+    def _forward(self, Xp: Array) -> tuple[Array, Array, Array, Array]:
+        """Memberships, strengths, outputs and fired mask of prepared inputs."""
+        M = self.memberships(Xp)
+        w = self._weigh(self._strengths(self._slots(M)))
+        if self.n_outputs == 1:
+            y, f = self.outputs[0].evaluate(self.params, Xp, w)
+            return M, w, y[:, None], f[:, None]
+        Y = np.empty((Xp.shape[0], self.n_outputs))
+        F = np.empty((Xp.shape[0], self.n_outputs), dtype=bool)
+        for o in self.outputs:
+            Y[:, o.index], F[:, o.index] = o.evaluate(self.params, Xp, w)
+        return M, w, Y, F
+
     def strengths(self, X) -> Array:
         """Rule strengths [B, R] (or [R] for a single state)."""
         Xp, single = self._prepare(X)
@@ -625,19 +672,14 @@ class CompiledFIS:
     def evaluate(self, X) -> Evaluation:
         """Outputs, rule strengths, memberships and the fired mask of a batch."""
         Xp, _ = self._prepare(X)
-        M = self.memberships(Xp)
-        w = self._weigh(self._strengths(self._slots(M)))
-        Y = np.empty((Xp.shape[0], self.n_outputs))
-        F = np.empty((Xp.shape[0], self.n_outputs), dtype=bool)
-        for o in self.outputs:
-            Y[:, o.index], F[:, o.index] = o.evaluate(self.params, Xp, w)
+        M, w, Y, F = self._forward(Xp)
         return Evaluation(Y, w, M, F)
 
     def __call__(self, X) -> Array:
         """Outputs [B, n_outputs] (or [n_outputs] for a single state)."""
-        X = np.asarray(X, dtype=float)
-        Y = self.evaluate(X).outputs
-        return Y[0] if X.ndim == 1 else Y
+        Xp, single = self._prepare(X)
+        Y = self._forward(Xp)[2]
+        return Y[0] if single else Y
 
     # -- gradients ------------------------------------------------------------------------------
     def _slot_jacobian(self, G: Array, w_raw: Array) -> Array:
@@ -674,12 +716,13 @@ class CompiledFIS:
         Xp, _ = self._prepare(X)
         B = Xp.shape[0]
         M = self.memberships(Xp)
-        Me = np.concatenate([M, np.ones((B, 1))], axis=1)
-        G0 = Me[:, self.ant_idx]  # before hedges
         G = self._slots(M)
         w_raw = self._strengths(G)
         w = self._weigh(w_raw)
-        dG = self._hedge_jacobian(G0) if self._has_hedges else 1.0
+        dG = 1.0
+        if self._has_hedges:  # memberships of the slots before hedges
+            G0 = np.concatenate([M, np.ones((B, 1))], axis=1)[:, self.ant_idx]
+            dG = self._hedge_jacobian(G0)
         J = self._slot_jacobian(G, w_raw) * dG * self.weights[None, :, None]  # ∂w_r/∂G0_rs
         d_theta = np.zeros((B, self.n_outputs, self.params.size))
         d_x = np.zeros((B, self.n_outputs, self.n_inputs))

@@ -43,7 +43,14 @@ class Family:
     has_cut: bool = True
 
     def value(self, x: Array, P: Array) -> Array:
-        raise NotImplementedError
+        return self.value_prepared(x, self.prepare(P))
+
+    def prepare(self, P: Array) -> object:
+        """What ``value_prepared`` needs of the parameters (cached between updates)."""
+        return P
+
+    def value_prepared(self, x: Array, prep: object) -> Array:
+        return self.value(x, prep)
 
     def d_x(self, x: Array, P: Array) -> Array:
         raise NotImplementedError
@@ -63,14 +70,25 @@ def _bshape(x: Array, P: Array) -> tuple[int, ...]:
     return np.broadcast_shapes(np.shape(x), (P.shape[0],))
 
 
-def _ramps(x: Array, a: Array, b: Array) -> tuple[Array, Array]:
-    """Rising ramp (x - a)/(b - a) and its inverse slope; a vertical edge (a = b) is a step."""
-    inv = _safe_inv(b - a)
-    up = (x - a) * inv
-    step = b <= a
-    if np.any(step):
-        up = np.where(step, np.where(x >= a, 1.0, 0.0), up)
-    return up, inv
+#: the slope used for a vertical edge: finite, so that 0 · slope stays 0 at the edge itself.
+_VERTICAL = 1e300
+
+
+def _plateau_prepare(b: Array, c: Array, left: Array, right: Array) -> tuple[Array, ...]:
+    """Coefficients of μ = clip(1 - max((b - x)/left, (x - c)/right), 0, 1).
+
+    One formula for triangles (b = c) and trapezoids; a zero-width side (a vertical edge) gets the
+    slope :data:`_VERTICAL`, so that the peak is still 1 and the outside still 0, without NaN.
+    """
+    il = np.where(left > 0, 1.0 / np.where(left > 0, left, 1.0), _VERTICAL)
+    ir = np.where(right > 0, 1.0 / np.where(right > 0, right, 1.0), _VERTICAL)
+    return b, c, il, ir
+
+
+def _plateau_value(x: Array, prep: tuple[Array, ...]) -> Array:
+    b, c, il, ir = prep
+    mu = 1.0 - np.maximum((b - x) * il, (x - c) * ir)
+    return np.minimum(np.maximum(mu, 0.0), 1.0)
 
 
 class Triangle(Family):
@@ -78,11 +96,11 @@ class Triangle(Family):
 
     shape, n_params = "triangle", 3
 
-    def value(self, x, P):
-        a, b, c = P[:, 0], P[:, 1], P[:, 2]
-        left, _ = _ramps(x, a, b)
-        right, _ = _ramps(-x, -c, -b)
-        return np.clip(np.minimum(left, right), 0.0, 1.0)
+    def prepare(self, P):
+        return _plateau_prepare(P[:, 1], P[:, 1], P[:, 1] - P[:, 0], P[:, 2] - P[:, 1])
+
+    def value_prepared(self, x, prep):
+        return _plateau_value(x, prep)
 
     def _pieces(self, x, P):
         a, b, c = P[:, 0], P[:, 1], P[:, 2]
@@ -125,11 +143,11 @@ class Trapezoid(Family):
 
     shape, n_params = "trapezoid", 4
 
-    def value(self, x, P):
-        a, b, c, d = P[:, 0], P[:, 1], P[:, 2], P[:, 3]
-        left, _ = _ramps(x, a, b)
-        right, _ = _ramps(-x, -d, -c)
-        return np.clip(np.minimum(left, right), 0.0, 1.0)
+    def prepare(self, P):
+        return _plateau_prepare(P[:, 1], P[:, 2], P[:, 1] - P[:, 0], P[:, 3] - P[:, 2])
+
+    def value_prepared(self, x, prep):
+        return _plateau_value(x, prep)
 
     def _pieces(self, x, P):
         a, b, c, d = P[:, 0], P[:, 1], P[:, 2], P[:, 3]
