@@ -83,8 +83,13 @@ def _finite(x: object) -> bool:
     return isinstance(x, int | float) and not isinstance(x, bool) and math.isfinite(x)
 
 
-def _fmt(x: float) -> str:
-    return repr(float(x)) if isinstance(x, float) and not x.is_integer() else f"{x:g}"
+def _fmt(x: object) -> str:
+    """A number as a person writes it (``2``, ``-0.15``); anything else as its repr."""
+    if isinstance(x, float) and math.isfinite(x) and not x.is_integer():
+        return repr(x)
+    if _finite(x):
+        return f"{x:g}"
+    return repr(x)
 
 
 # -- variables and terms ----------------------------------------------------------------------
@@ -220,7 +225,7 @@ def _check_operators(rb: RuleBase) -> Iterator[Finding]:
             )
     if not _finite(ops.softmin_k) or not ops.softmin_k > 0:
         yield Finding(
-            ("operators", "softmin_k"), f"softmin_k must be a number > 0, got {ops.softmin_k!r}"
+            ("operators", "softmin_k"), f"softmin_k must be a number > 0, got {_fmt(ops.softmin_k)}"
         )
     res = ops.resolution
     if not isinstance(res, int) or isinstance(res, bool) or res < 3:
@@ -333,7 +338,9 @@ def _check_rule(rb: RuleBase, i: int, rule: Rule) -> Iterator[Finding]:
             yield Finding(path, f"output '{cons.variable}' appears twice in one rule", offsets[0])
         seen.add(cons.variable)
     if not _finite(rule.weight) or not 0.0 <= rule.weight <= 1.0:
-        yield Finding(path, f"rule weight must be in [0, 1], got {rule.weight!r}", weight_offset)
+        yield Finding(
+            path, f"rule weight must be in [0, 1], got {_fmt(rule.weight)}", weight_offset
+        )
 
 
 def findings(rb: RuleBase) -> list[Finding]:

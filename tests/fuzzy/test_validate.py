@@ -161,7 +161,7 @@ def test_operators() -> None:
     msgs = _messages(_base(operators=ops))
     assert "unknown conjunction 'prod' — did you mean 'product'?" in msgs
     assert "unknown defuzzifier 'centriod' — did you mean 'centroid'?" in msgs
-    assert "softmin_k must be a number > 0, got 0.0" in msgs
+    assert "softmin_k must be a number > 0, got 0" in msgs
     assert "resolution must be an integer >= 3, got 2" in msgs
     assert _messages(_base(operators=Operators(resolution=True))) == [
         "resolution must be an integer >= 3, got True"

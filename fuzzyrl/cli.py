@@ -1,0 +1,147 @@
+"""The ``fuzzyrl`` command line: a thin layer over the library.
+
+Each subcommand is one function taking the parsed arguments and returning the exit status,
+registered with :func:`command` together with a function that declares its arguments::
+
+    def _plot_arguments(parser: argparse.ArgumentParser) -> None:
+        parser.add_argument("file")
+
+    @command("plot", "draw the terms of a rulebase", _plot_arguments)
+    def plot(args: argparse.Namespace) -> int:
+        ...
+        return 0
+
+Bad input never shows a traceback: a :class:`~fuzzyrl.errors.RulebaseError` raised anywhere is
+printed as ``file:line:column: message`` lines, an unreadable file as one clear line, and the
+status is 2 (as for a usage error).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from fuzzyrl import __version__
+from fuzzyrl.errors import RulebaseError
+
+#: exit status: success, bad input (or bad usage).
+OK, BAD_INPUT = 0, 2
+
+Run = Callable[[argparse.Namespace], int]
+Configure = Callable[[argparse.ArgumentParser], None]
+
+
+@dataclass(frozen=True)
+class Subcommand:
+    """A registered subcommand: its name, one-line help, arguments and the function it runs."""
+
+    name: str
+    help: str
+    configure: Configure
+    run: Run
+
+
+COMMANDS: dict[str, Subcommand] = {}
+
+
+def command(name: str, help: str, configure: Configure) -> Callable[[Run], Run]:
+    """Register the decorated function as the subcommand ``name``."""
+
+    def register(run: Run) -> Run:
+        COMMANDS[name] = Subcommand(name, help, configure, run)
+        return run
+
+    return register
+
+
+def _print_problems(err: RulebaseError) -> None:
+    for problem in err.problems:
+        print(problem)
+
+
+def _unreadable(path: str, err: OSError) -> str:
+    return f"{path}: cannot read: {err.strerror or err}"
+
+
+# -- validate -----------------------------------------------------------------------------------
+def _validate_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "files",
+        nargs="+",
+        metavar="FILE",
+        help="rulebase YAML files (a directory stands for the *.yaml files in it)",
+    )
+
+
+def _expand(paths: Sequence[str]) -> Iterator[str]:
+    for path in paths:
+        if Path(path).is_dir():
+            yield from sorted(str(p) for p in Path(path).iterdir() if p.suffix in (".yaml", ".yml"))
+        else:
+            yield path
+
+
+@command(
+    "validate", "check rulebase files; exit 0 if all are valid, 2 otherwise", _validate_arguments
+)
+def validate(args: argparse.Namespace) -> int:
+    """Load every file, print ``FILE: ok (...)`` or its problems; 2 if any file is not valid."""
+    from fuzzyrl.io.yaml_io import load_rulebase
+
+    status = OK
+    for path in _expand(args.files):
+        try:
+            rb = load_rulebase(path)
+        except RulebaseError as err:
+            _print_problems(err)
+            status = BAD_INPUT
+        except OSError as err:
+            print(_unreadable(path, err))
+            status = BAD_INPUT
+        else:
+            print(
+                f"{path}: ok ({len(rb.inputs)} inputs, {len(rb.outputs)} outputs, "
+                f"{len(rb.rules)} rules)"
+            )
+    return status
+
+
+# -- the program --------------------------------------------------------------------------------
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every registered subcommand."""
+    parser = argparse.ArgumentParser(prog="fuzzyrl", description="Fuzzy reinforcement learning.")
+    parser.add_argument("--version", action="version", version=f"fuzzyrl {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for cmd in COMMANDS.values():
+        p = sub.add_parser(cmd.name, help=cmd.help, description=cmd.help)
+        cmd.configure(p)
+        p.set_defaults(run=cmd.run)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status (0 ok, 2 bad input or usage).
+
+    Parameters
+    ----------
+    argv
+        The arguments after the program name (default: ``sys.argv[1:]``).
+    """
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exit_:  # --help, --version, usage errors
+        return exit_.code if isinstance(exit_.code, int) else BAD_INPUT
+    if getattr(args, "run", None) is None:
+        parser.print_help(sys.stderr)
+        return BAD_INPUT
+    try:
+        return args.run(args)
+    except RulebaseError as err:
+        _print_problems(err)
+    except OSError as err:
+        print(f"fuzzyrl: {_unreadable(err.filename or '', err)}", file=sys.stderr)
+    return BAD_INPUT
