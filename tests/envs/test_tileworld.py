@@ -1,0 +1,110 @@
+"""Tileworld: PettingZoo API and seeding, the potentials, the extraction rule."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from pettingzoo.test import parallel_api_test, parallel_seed_test
+
+from envs import tileworld_v0
+from envs._potential import MOVES
+from envs.baselines import random_policy, team_reward_per_step, tileworld_greedy
+
+
+@pytest.mark.parametrize("radius", [5.0, None])
+def test_pettingzoo_api_and_seed_tests(radius: float | None) -> None:
+    parallel_api_test(tileworld_v0.parallel_env(radius=radius), num_cycles=150)
+    parallel_seed_test(lambda: tileworld_v0.parallel_env(radius=radius, max_cycles=100))
+
+
+def test_same_seed_same_episode_and_different_seed_differs() -> None:
+    def rewards(seed: int) -> list[float]:
+        env = tileworld_v0.parallel_env(max_cycles=60)
+        policy = random_policy(env.action_space("agent_0"))
+        rng = np.random.default_rng(0)
+        obs, _ = env.reset(seed=seed)
+        out = []
+        while env.agents:
+            obs, rew, *_ = env.step({a: policy(obs[a], rng) for a in env.agents})
+            out.extend(rew.values())
+        return out
+
+    assert rewards(1) == rewards(1)
+    assert rewards(1) != rewards(2)
+
+
+def test_observed_potentials_follow_the_published_formula() -> None:
+    env = tileworld_v0.parallel_env(radius=5.0)
+    obs, _ = env.reset(seed=4)
+    for index, agent in enumerate(env.agents):
+        own = env.agent_xy[index]
+        seen = ((env.source_xy - own) ** 2).sum(axis=1) <= 25
+        for move in range(9):
+            cell = np.clip(own + MOVES[move], 0, 19)
+            d2 = ((env.source_xy - cell) ** 2).sum(axis=1)
+            demand = sum(
+                v / (1 + e) for v, e, s in zip(env.source_values, d2, seen, strict=True) if s
+            )
+            others = [
+                1 / (1 + ((xy - cell) ** 2).sum())
+                for m, xy in enumerate(env.agent_xy)
+                if m != index and ((xy - own) ** 2).sum() <= 25
+            ]
+            assert obs[agent]["demand_potential"][move] == pytest.approx(demand, rel=1e-6)
+            assert obs[agent]["agent_potential"][move] == pytest.approx(sum(others), rel=1e-6)
+            np.testing.assert_array_equal(obs[agent]["candidates"][move], cell)
+        assert (obs[agent]["source_values"] > 0).sum() == seen.sum()
+
+
+def test_unlimited_radius_perceives_everything() -> None:
+    env = tileworld_v0.parallel_env(radius=None)
+    obs, _ = env.reset(seed=0)
+    for agent in env.agents:
+        assert (obs[agent]["source_positions"] >= 0).all()
+        assert (obs[agent]["agent_positions"] >= 0).all()
+
+
+def test_extraction_is_the_potential_and_depletes_the_sources() -> None:
+    env = tileworld_v0.parallel_env(vanish_prob=0.0, n_agents=2, n_sources=2)
+    env.reset(seed=0)
+    env.agent_xy = np.array([[3, 3], [10, 10]])
+    env.source_xy = np.array([[3, 4], [10, 10]])
+    env.source_values = np.array([0.8, 0.6])
+    _, rewards, *_ = env.step({"agent_0": 0, "agent_1": 0})
+    # Agent 1 sits on source 1 and demands all of it; with agent 0's small claim the source is
+    # over-claimed and shared pro rata. Source 0 (claims 0.4 + 0.8 / 86) is not.
+    d2 = np.array([[1, 49 + 49], [49 + 36, 0]])
+    demand = np.array([0.8, 0.6]) / (1 + d2)
+    share = np.minimum(1, np.array([0.8, 0.6]) / demand.sum(axis=0))
+    expected = (demand * share).sum(axis=1)
+    assert [rewards["agent_0"], rewards["agent_1"]] == pytest.approx(expected)
+    assert share[1] < 1 and share[0] == 1
+    np.testing.assert_allclose(env.source_values, [0.8 - demand[:, 0].sum(), 0.0], atol=1e-12)
+
+
+def test_sources_vanish_and_reappear_at_the_documented_rate() -> None:
+    env = tileworld_v0.parallel_env(vanish_prob=0.2, max_cycles=500)
+    env.reset(seed=3)
+    changes = 0
+    while env.agents:
+        before = env.source_values.copy()
+        env.step(dict.fromkeys(env.agents, 0))
+        changes += int((env.source_values > before + 1e-12).sum())  # new sources only gain
+    rate = changes / (500 * 10)
+    assert 0.15 < rate < 0.25
+
+
+def test_greedy_follows_the_demand_potential_and_runner_is_reproducible() -> None:
+    obs = {"demand_potential": np.array([0.1, 0.3, 0.2, 0.9, 0, 0, 0, 0, 0.5])}
+    assert tileworld_greedy(obs, np.random.default_rng(0)) == 3
+    env = tileworld_v0.parallel_env(max_cycles=50)
+    first = team_reward_per_step(env, tileworld_greedy, seed=5)
+    assert first == team_reward_per_step(env, tileworld_greedy, seed=5) > 0
+
+
+def test_render_rgb_array() -> None:
+    env = tileworld_v0.parallel_env(render_mode="rgb_array")
+    env.reset(seed=0)
+    frame = env.render()
+    assert frame.shape == (400, 400, 3) and frame.dtype == np.uint8
+    assert (frame == [20, 20, 20]).all(axis=2).any()  # agents are drawn
