@@ -343,9 +343,10 @@ class PowerControlEnv(gym.Env[FloatArray, npt.NDArray[np.float32]]):
             max(float(np.asarray(action, dtype=np.float64).reshape(-1)[0]), 0.0), self.max_power
         )
         cost = self.alpha * power + self._backlog
-        sent = 0
-        if self._backlog > 0 and self.np_random.random() < -np.expm1(-power / self._interference):
-            sent = 1
+        # One uniform, one Poisson and one interference draw every slot, whatever the policy, so
+        # a seed gives every policy the same arrivals and channel (common random numbers).
+        coin = self.np_random.random()
+        sent = int(self._backlog > 0 and coin < -np.expm1(-power / self._interference))
         arrivals = int(self.np_random.poisson(self.arrival_rate))
         queued = self._backlog - sent + arrivals
         dropped = max(queued - self.buffer_size, 0)
