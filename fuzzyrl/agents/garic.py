@@ -1,0 +1,449 @@
+"""GARIC: Generalized Approximate Reasoning-based Intelligent Control.
+
+Berenji & Khedkar (1992), "Learning and tuning fuzzy logic controllers through reinforcements",
+IEEE Trans. Neural Networks 3(5) — as summarised in ``spec/algorithms.md`` §2 and the fuzzy RL
+tutorial (seed ``001``). GARIC learns from a failure signal only: r = −1 on failure, 0 otherwise.
+Marks: **[paper]** what the sources give; **[ours]** every choice they leave open.
+
+Action Selection Network (ASN)
+    The compiled rulebase (:attr:`Agent.fis`): memberships of triangular labels, rule strengths
+    by softmin ``w = Σ μ_i e^{-k μ_i} / Σ e^{-k μ_i}`` [paper], consequent values by the local mean
+    of maximum ``z_r = c_C + ½ (s_R − s_L)(1 − w_r)`` [paper] and ``F = Σ w_r z_r / Σ w_r``
+    [paper]. Any conjunction and defuzzifier with analytic gradients work (``min`` is the
+    ablation); labels need not be triangles for the generic path.
+
+Action Evaluation Network (AEN)
+    ``y_i = g(Σ_j a_ij x_j)``, ``v = Σ_j b_j x_j + Σ_i c_i y_i``, g the logistic sigmoid [paper].
+    Inputs: the rulebase's inputs scaled to [−1, 1] by their ranges, plus a constant bias input
+    1 [ours]. ``hidden`` = 5 units [ours, Anderson 1989's value]; weights initialised uniform on
+    ``±init_scale`` from the agent's RNG [ours].
+
+Internal reinforcement [paper]
+    ``r̂[t+1] = 0`` at the start of a trial; ``r[t+1] − v[t,t]`` when the env *terminates* (a
+    failure: nothing is bootstrapped from the terminal state); ``r[t+1] + γ v[t,t+1] − v[t,t]``
+    otherwise — also on a truncation (the success horizon is a time limit, Gymnasium's meaning),
+    where ``v[t,t+1]`` is the weights of time t applied to the state at t+1. The failure signal
+    is ``info["failure"]`` when the env gives it, else ``terminated`` [ours].
+    AEN updates [paper]: ``b_j += β r̂ x_j[t]``, ``c_i += β r̂ y_i[t]``,
+    ``a_ij += β_h r̂ y_i(1−y_i) sgn(c_i) x_j[t]`` (``c_i`` before its own update [ours]).
+    With ``use_aen=False`` (ablation) r̂ = r.
+
+Stochastic Action Modifier (SAM)
+    ``F' ~ N(F, σ)`` with ``σ = sigma_scale · exp(−r̂[t−1])`` [the exp form: paper; the scale in
+    newtons: ours], perturbation ``s = (F' − F)/σ`` [paper]; the env receives F' clipped to the
+    action space [ours].
+
+ASN learning [paper's working rule, spec §2]
+    ``Δp = η r̂[t+1] s[t] sgn(∂v/∂F) ∂F/∂p``, with ``∂F/∂p`` analytic at the state of time t
+    (through the LMOM and the softmin, :meth:`CompiledFIS.gradient`) and ``∂v/∂F`` estimated by
+    the instantaneous ratio ``(v[t,t] − v[t−1,t−1]) / (F'(t) − F'(t−1))`` of the applied actions
+    [which F: ours]; only its sign is used, and it is 0 (no update) on the first step of a trial
+    and when either difference is 0 [ours]. ``dv_dF="none"`` drops the factor (ablation).
+    p ranges over the consequent labels (rate ``eta``) and the antecedent labels (rate
+    ``eta_antecedent``) [separate rates: ours]. A triangle (a, b, c) is learnt as centre and
+    spreads ``(c_C, s_L, s_R) = (b, b − a, c − b)`` [paper]: the engine's (a, b, c) gradient is
+    carried over by the chain rule, ``∂F/∂c_C = ∂a + ∂b + ∂c``, ``∂F/∂s_L = −∂a``,
+    ``∂F/∂s_R = ∂c``, and the step in (c_C, s_L, s_R) mapped back to (a, b, c). Labels stay valid
+    (a ≤ b ≤ c) by clipping each spread at ``min_spread`` × the variable's range width after each
+    update [ours]. Other term shapes (generic path) take the plain gradient step.
+
+Speed
+    For the GARIC family of rulebases — every label a triangle with non-zero spreads, one output,
+    ``softmin`` or ``min`` conjunction, ``lmom`` defuzzifier, no hedges, ``or`` or rule weights —
+    one state's output and gradient are computed by :class:`_TriangleLMOMKernel` straight on the
+    engine's parameter vector (the same numbers as :meth:`CompiledFIS.gradient`, which is the
+    generic path; a test checks they agree).
+
+Detuning and trials to success
+    :func:`detune` multiplies each consequent label's centre and spreads by factors drawn from the
+    seed (an experiment starts from a base that fails quickly). *Trials to success*
+    (:func:`trials_to_success`): the number of failed trials before the first trial that is
+    balanced up to the horizon (the env truncates it) — 0 when the first trial succeeds, None
+    when no trial within the budget succeeds.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from fuzzyrl.agents.base import Agent, AgentConfig
+from fuzzyrl.fuzzy.compiled import CompiledFIS
+from fuzzyrl.fuzzy.model import RuleBase
+
+Array = np.ndarray
+
+#: (a, b, c) gradient → (a, b, c) step of a gradient step taken in (c_C, s_L, s_R):
+#: Δa = Δc_C − Δs_L, Δb = Δc_C, Δc = Δc_C + Δs_R with Δ(c_C, s_L, s_R) = (ga+gb+gc, −ga, gc).
+_CENTRE_SPREAD = np.array([[2.0, 1.0, 1.0], [1.0, 1.0, 1.0], [1.0, 1.0, 2.0]])
+
+
+@dataclasses.dataclass
+class GARICConfig(AgentConfig):
+    """GARIC's hyper-parameters (all [ours] unless marked: the sources publish none of them)."""
+
+    gamma: float = 0.9  #: discount of the internal reinforcement [ours, Anderson 1989's value]
+    beta: float = 0.2  #: AEN output-layer rate [ours]
+    beta_h: float = 0.05  #: AEN hidden-layer rate [ours]
+    hidden: int = 5  #: AEN hidden units [ours, Anderson 1989's value]
+    init_scale: float = 0.1  #: AEN initial weights uniform on ±init_scale [ours]
+    eta: float = 1.0  #: ASN rate of the consequent labels [ours]
+    eta_antecedent: float = 0.01  #: ASN rate of the antecedent labels [ours]
+    sigma_scale: float = 1.0  #: SAM σ = sigma_scale · exp(−r̂), newtons [scale: ours]
+    dv_dF: str = "sign"  #: "sign" of the estimated ∂v/∂F (spec's rule) or "none" (ablation)
+    use_aen: bool = True  #: False: r̂ = r, no critic (ablation)
+    learn_consequents: bool = True
+    learn_antecedents: bool = True
+    min_spread: float = 0.001  #: smallest label spread, × the variable's range width [ours]
+
+    def __post_init__(self) -> None:
+        if self.dv_dF not in ("sign", "none"):
+            raise ValueError(f"dv_dF must be 'sign' or 'none', got {self.dv_dF!r}")
+        if self.hidden < 1:
+            raise ValueError(f"hidden must be at least 1, got {self.hidden}")
+
+
+class GARIC(Agent):
+    """GARIC: fuzzy actor (ASN) tuned by a neural critic (AEN) through a stochastic modifier."""
+
+    name = "garic"
+    config_class = GARICConfig
+    config: GARICConfig
+
+    def _setup(self) -> None:
+        cfg = self.config
+        fis = self.fis
+        if fis.n_outputs != 1:
+            raise ValueError(f"GARIC drives one output, the rulebase has {fis.n_outputs}")
+        self._lo = np.asarray(self.action_space.low, dtype=np.float64).reshape(-1)
+        self._hi = np.asarray(self.action_space.high, dtype=np.float64).reshape(-1)
+        self._dtype = self.action_space.dtype
+        # AEN on inputs scaled to [-1, 1] by the rulebase ranges, plus a bias input
+        self._mid = 0.5 * (fis.lo + fis.hi)
+        self._half = 0.5 * (fis.hi - fis.lo)
+        n = fis.n_inputs + 1
+        s = cfg.init_scale
+        self.aen_a = self.rng.uniform(-s, s, (cfg.hidden, n))
+        self.aen_b = self.rng.uniform(-s, s, n)
+        self.aen_c = self.rng.uniform(-s, s, cfg.hidden)
+        self._groups = _update_groups(fis, cfg)
+        self._kernel = _TriangleLMOMKernel.build(fis)
+        self._reset_trial()
+        self._stats = _EpisodeStats()
+
+    # -- networks -------------------------------------------------------------------------------
+    def _aen_input(self, x: Array) -> Array:
+        u = np.empty(x.size + 1)
+        u[:-1] = (x - self._mid) / self._half
+        u[-1] = 1.0
+        return u
+
+    def _hidden(self, u: Array) -> Array:
+        return 1.0 / (1.0 + np.exp(-(self.aen_a @ u)))
+
+    def _value(self, u: Array, y: Array) -> float:
+        return float(self.aen_b @ u + self.aen_c @ y)
+
+    def _asn(self, x: Array) -> tuple[float, Array]:
+        """Recommended force F and ∂F/∂params at one state."""
+        if self._kernel is not None:
+            return self._kernel(x)
+        g = self.fis.gradient(x[None, :])
+        return float(g.outputs[0, 0]), g.d_params[0, 0]
+
+    def _sigma(self) -> float:
+        return self.config.sigma_scale * float(np.exp(-self._r_hat))
+
+    def _reset_trial(self) -> None:
+        self._r_hat = 0.0  # r̂ = 0 at the start of a trial [paper]
+        self._prev_v: float | None = None
+        self._prev_F: float | None = None
+        self._t: dict[str, Any] = {}
+
+    # -- hooks ----------------------------------------------------------------------------------
+    def on_episode_start(self, obs: Any, info: dict[str, Any]) -> None:
+        self._reset_trial()
+        self._stats = _EpisodeStats()
+
+    def act(self, obs: Any) -> Array:
+        x = self.inputs(obs)
+        F, dF = self._asn(x)
+        sigma = self._sigma()
+        s = float(self.rng.standard_normal())
+        F_applied = F + sigma * s
+        u = self._aen_input(x)
+        y = self._hidden(u)
+        self._t = {"u": u, "y": y, "v": self._value(u, y), "F": F_applied, "s": s, "dF": dF}
+        return self._action(F_applied)
+
+    def _action(self, F: float) -> Array:
+        return np.clip(np.array([F]), self._lo, self._hi).astype(self._dtype)
+
+    def observe(
+        self,
+        obs: Any,
+        action: Any,
+        reward: float,
+        next_obs: Any,
+        terminated: bool,
+        truncated: bool,
+        info: dict[str, Any],
+    ) -> None:
+        cfg = self.config
+        t = self._t
+        failure = bool(info.get("failure", terminated))
+        r = -1.0 if failure else 0.0
+        v_tt = t["v"]
+        if not cfg.use_aen:
+            r_hat = r
+        elif terminated:
+            r_hat = r - v_tt
+        else:
+            u1 = self._aen_input(self.inputs(next_obs))
+            r_hat = r + cfg.gamma * self._value(u1, self._hidden(u1)) - v_tt
+        if cfg.use_aen and r_hat != 0.0:
+            y = t["y"]
+            grad_h = (cfg.beta_h * r_hat) * y * (1.0 - y) * np.sign(self.aen_c)
+            self.aen_b += (cfg.beta * r_hat) * t["u"]
+            self.aen_c += (cfg.beta * r_hat) * y
+            self.aen_a += np.outer(grad_h, t["u"])
+        gain = r_hat * t["s"] * self._dv_dF_sign(v_tt, t["F"])
+        if gain != 0.0:
+            self._update_asn(gain, t["dF"])
+        self._prev_v, self._prev_F = v_tt, t["F"]
+        self._r_hat = r_hat
+        self._stats.add(r_hat, self._sigma())
+
+    def _dv_dF_sign(self, v: float, F: float) -> float:
+        if self.config.dv_dF == "none":
+            return 1.0
+        if self._prev_v is None:
+            return 0.0
+        return float(np.sign((v - self._prev_v) * (F - self._prev_F)))
+
+    def _update_asn(self, gain: float, dF: Array) -> None:
+        """One step ``Δp = rate · gain · ∂F/∂p``, in centre/spread form for triangles."""
+        params = self.fis.params
+        for group in self._groups:
+            step = (gain * group.rate) * dF[group.slice]
+            if group.triangles:
+                P = params[group.slice].reshape(-1, 3)
+                P += step.reshape(-1, 3) @ _CENTRE_SPREAD
+                np.minimum(P[:, 0], P[:, 1] - group.min_spread, out=P[:, 0])
+                np.maximum(P[:, 2], P[:, 1] + group.min_spread, out=P[:, 2])
+            else:
+                params[group.slice] += step
+
+    def on_episode_end(self, terminated: bool, truncated: bool, info: dict[str, Any]) -> None:
+        self._reset_trial()
+
+    def predict(self, obs: Any, deterministic: bool = True) -> Array:
+        """The ASN's force (``deterministic``) or the SAM's perturbation of it (σ of the last r̂)."""
+        F, _ = self._asn(self.inputs(obs))
+        if not deterministic:
+            F += self._sigma() * float(self.rng.standard_normal())
+        return self._action(F)
+
+    def episode_metrics(self) -> dict[str, float]:
+        return self._stats.summary()
+
+    # -- persistence ----------------------------------------------------------------------------
+    def _arrays(self) -> dict[str, Array]:
+        out = super()._arrays()
+        out.update(aen_a=self.aen_a, aen_b=self.aen_b, aen_c=self.aen_c)
+        return out
+
+    def _set_arrays(self, arrays: dict[str, Array]) -> None:
+        super()._set_arrays(arrays)
+        self.aen_a[...] = arrays["aen_a"]
+        self.aen_b[...] = arrays["aen_b"]
+        self.aen_c[...] = arrays["aen_c"]
+
+
+class _EpisodeStats:
+    """Mean internal reinforcement and SAM σ over an episode (extra metrics columns)."""
+
+    def __init__(self) -> None:
+        self.n = 0
+        self.r_hat = 0.0
+        self.sigma = 0.0
+
+    def add(self, r_hat: float, sigma: float) -> None:
+        self.n += 1
+        self.r_hat += r_hat
+        self.sigma += sigma
+
+    def summary(self) -> dict[str, float]:
+        n = max(self.n, 1)
+        return {"mean_r_hat": self.r_hat / n, "mean_sigma": self.sigma / n}
+
+
+@dataclasses.dataclass(frozen=True)
+class _Group:
+    """A run of parameters updated together: one family block of input or output terms."""
+
+    slice: slice
+    rate: float
+    triangles: bool
+    min_spread: Array  #: [n_terms] (triangles only)
+
+
+def _update_groups(fis: CompiledFIS, cfg: GARICConfig) -> list[_Group]:
+    """The parameter blocks the ASN learns, with their rates and smallest spreads."""
+    groups = []
+    widths = {
+        v.name: v.range[1] - v.range[0] for v in (*fis.rulebase.inputs, *fis.rulebase.outputs)
+    }
+    blocks = [(b, cfg.eta_antecedent, cfg.learn_antecedents) for b in fis.blocks]
+    for o in fis.outputs:
+        blocks += [(b, cfg.eta, cfg.learn_consequents) for b in o.blocks]
+    for block, rate, learn in blocks:
+        if not learn or rate == 0.0:
+            continue
+        names = fis.param_names[block.param_slice][:: block.p]
+        spread = np.array([cfg.min_spread * widths[n.split(".")[0]] for n in names])
+        groups.append(_Group(block.param_slice, rate, block.family.shape == "triangle", spread))
+    return groups
+
+
+class _TriangleLMOMKernel:
+    """F and ∂F/∂params of one state for triangle labels, softmin/min and LMOM (see module doc).
+
+    Works on views of the engine's parameter vector, so it sees every in-place update.
+    """
+
+    def __init__(self, fis: CompiledFIS):
+        self.fis = fis
+        block = fis.blocks[0]
+        out = fis.outputs[0]
+        oblock = out.blocks[0]
+        self.P_in = block.params(fis.params)  # [n_t, 3] view
+        self.P_out = oblock.params(fis.params)  # [n_o, 3] view
+        self.in_slice = block.param_slice
+        self.out_slice = oblock.param_slice
+        self.vars = fis._block_vars[0]
+        self.lo, self.hi = fis.lo, fis.hi
+        self.n_terms = fis.n_terms
+        self.ant_idx = fis.ant_idx
+        self.used = fis.used.astype(float)
+        self.weights = fis.weights
+        self.softmin = fis.conjunction == "softmin"
+        self.k = fis.softmin_k
+        self.scatter = fis._scatter  # [R*S, n_t]
+        R = fis.n_rules
+        self.cterm = np.empty(R, dtype=np.intp)  # consequent term (block position) of each rule
+        self.cterm[out.rules] = out.cterm
+        self.onehot = np.zeros((oblock.n, R))  # term × rule
+        self.onehot[self.cterm, np.arange(R)] = 1.0
+        self.default = out.default
+        self.grad = np.zeros(fis.params.size)
+        self._me = np.ones(self.n_terms + 1)
+
+    @classmethod
+    def build(cls, fis: CompiledFIS) -> _TriangleLMOMKernel | None:
+        """The kernel when the rulebase is of the GARIC family, else None (generic path)."""
+        if fis.n_outputs != 1 or len(fis.blocks) != 1 or fis.outputs[0].defuzzifier != "lmom":
+            return None
+        out = fis.outputs[0]
+        if len(out.blocks) != 1 or out.linear is not None:
+            return None
+        if fis.blocks[0].family.shape != "triangle" or out.blocks[0].family.shape != "triangle":
+            return None
+        if fis.conjunction not in ("softmin", "min") or fis._has_hedges or fis._any_or:
+            return None
+        for P in (fis.blocks[0].params(fis.params), out.blocks[0].params(fis.params)):
+            if not ((P[:, 1] > P[:, 0]).all() and (P[:, 2] > P[:, 1]).all()):
+                return None
+        return cls(fis)
+
+    def __call__(self, x: Array) -> tuple[float, Array]:
+        x = np.minimum(np.maximum(x, self.lo), self.hi)[self.vars]
+        P = self.P_in
+        a, b, c = P[:, 0], P[:, 1], P[:, 2]
+        il = 1.0 / (b - a)
+        ir = 1.0 / (c - b)
+        me = self._me
+        mu = me[:-1]
+        np.clip(np.minimum((x - a) * il, (c - x) * ir), 0.0, 1.0, out=mu)
+        G = me[self.ant_idx]  # [R, S]
+        if self.softmin:
+            e = np.exp(-self.k * G) * self.used
+            se = e.sum(axis=1)
+            w_raw = (G * e).sum(axis=1) / se
+            J = e * (1.0 - self.k * (G - w_raw[:, None])) / se[:, None]
+        else:
+            w_raw = G.min(axis=1)
+            J = np.zeros_like(G)
+            J[np.arange(len(G)), G.argmin(axis=1)] = 1.0
+        w = w_raw * self.weights
+        Q = self.P_out[self.cterm]  # [R, 3]
+        half = 0.5 * (2.0 * Q[:, 1] - Q[:, 0] - Q[:, 2])
+        z = 0.5 * (Q[:, 0] + Q[:, 2]) + w * half
+        S = w.sum()
+        grad = self.grad
+        if S <= 0.0:
+            grad[:] = 0.0
+            return self.default, grad
+        F = float(w @ z) / S
+        dF_dw = (z - F + w * half) / S
+        # consequents: ∂z/∂(a, b, c) = (½(1−w), w, ½(1−w)), times ∂F/∂z = w/S
+        dz = np.empty((len(w), 3))
+        dz[:, 0] = dz[:, 2] = 0.5 * (1.0 - w)
+        dz[:, 1] = w
+        grad[self.out_slice] = (self.onehot @ (dz * (w / S)[:, None])).ravel()
+        # antecedents: ∂F/∂μ_t = Σ_slots ∂F/∂w_r ∂w_r/∂G_rs, then ∂μ/∂(a, b, c)
+        dF_dmu = ((dF_dw * self.weights)[:, None] * J * self.used).ravel() @ self.scatter
+        left = (x > a) & (x < b)
+        right = (x >= b) & (x < c)
+        dmu = np.zeros((len(x), 3))
+        dmu[:, 0] = np.where(left, (x - b) * il * il, 0.0)
+        dmu[:, 1] = np.where(left, -(x - a) * il * il, 0.0) + np.where(
+            right, (c - x) * ir * ir, 0.0
+        )
+        dmu[:, 2] = np.where(right, (x - b) * ir * ir, 0.0)
+        grad[self.in_slice] = (dF_dmu[:, None] * dmu).ravel()
+        return F, grad
+
+
+def detune(
+    rulebase: RuleBase,
+    seed: int,
+    low: float = -0.25,
+    high: float = 0.25,
+    outputs: Sequence[str] | None = None,
+) -> RuleBase:
+    """A copy whose consequent labels are scaled by factors drawn from the seed [ours].
+
+    Every term of the output variables (all by default) has its parameters multiplied by its own
+    factor ``u ~ U(low, high)`` (a triangle's centre and spreads scale together; a negative
+    factor mirrors the label, so a base can be made to push the wrong way). The draw comes from
+    ``numpy.random.default_rng([seed, 0xDE7])``: the same seed gives the same base.
+    """
+    rng = np.random.default_rng([int(seed), 0xDE7])
+    changes: dict[tuple[str, str], tuple[float, ...]] = {}
+    for var in rulebase.outputs:
+        if outputs is not None and var.name not in outputs:
+            continue
+        for term in var.terms:
+            u = float(rng.uniform(low, high))
+            p = tuple(u * v for v in term.params)
+            changes[(var.name, term.name)] = tuple(sorted(p)) if term.shape == "triangle" else p
+    return rulebase.with_term_params(changes)
+
+
+def trials_to_success(records: Sequence[Any], horizon: int) -> int | None:
+    """Failed trials before the first trial balanced for ``horizon`` steps (None: never).
+
+    ``records`` are the loop's :class:`~fuzzyrl.train.loop.EpisodeRecord` s in order; a trial
+    succeeds when it lasted ``horizon`` steps without failure (the env truncated it there).
+    """
+    failures = 0
+    for rec in records:
+        if not rec.failure and rec.length >= horizon:
+            return failures
+        if rec.failure:
+            failures += 1
+    return None
