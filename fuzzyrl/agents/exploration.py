@@ -11,9 +11,8 @@ of a fuzzy rulebase, per agent ...) and draws one choice per row from a caller's
 * Boltzmann (softmax): ``π(a) = exp(q(a)/T) / Σ_b exp(q(b)/T)`` with temperature ``T > 0``
   (Sutton & Barto 1998, §2.3), computed as ``exp((q - max q)/T)`` so that it never overflows.
 
-The two exploration strategies are also small frozen dataclasses (:class:`EpsilonGreedy`,
-:class:`Boltzmann`) with ``select(q, rng)`` and ``probabilities(q)``, so that a learner's typed
-config can hold either.
+:class:`Explorer` holds either strategy with a per-episode geometric decay of ε (or T);
+:class:`ExplorationConfig` is the matching set of config fields that learners' configs inherit.
 """
 
 from __future__ import annotations
@@ -25,14 +24,14 @@ import numpy as np
 Array = np.ndarray
 
 __all__ = [
-    "Boltzmann",
-    "EpsilonGreedy",
-    "Exploration",
+    "ExplorationConfig",
+    "Explorer",
     "boltzmann",
     "boltzmann_probabilities",
     "epsilon_greedy",
     "epsilon_greedy_probabilities",
     "greedy",
+    "sample",
 ]
 
 
@@ -88,39 +87,62 @@ def boltzmann(q: Array, temperature: float, rng: np.random.Generator) -> Array:
     return sample(boltzmann_probabilities(q, temperature), rng)
 
 
-@dataclass(frozen=True)
-class EpsilonGreedy:
-    """ε-greedy exploration; ``epsilon = 0`` is greedy with random tie-break."""
+@dataclass
+class ExplorationConfig:
+    """The exploration fields of a learner's config (a mixin of the config dataclasses)."""
 
+    #: ``"epsilon_greedy"`` or ``"boltzmann"``.
+    exploration: str = "epsilon_greedy"
+    #: ε of ε-greedy (ours).
     epsilon: float = 0.1
-
-    def select(self, q: Array, rng: np.random.Generator) -> Array:
-        return epsilon_greedy(q, self.epsilon, rng)
-
-    def probabilities(self, q: Array) -> Array:
-        return epsilon_greedy_probabilities(q, self.epsilon)
-
-    def scaled(self, factor: float) -> EpsilonGreedy:
-        """The same strategy with ε multiplied by ``factor`` (for decay schedules)."""
-        return EpsilonGreedy(self.epsilon * factor)
-
-
-@dataclass(frozen=True)
-class Boltzmann:
-    """Boltzmann (softmax) exploration with temperature ``T``."""
-
+    #: temperature T of Boltzmann exploration (ours).
     temperature: float = 1.0
+    #: factor applied to ε (or T) after every episode (ours: 1.0, constant exploration).
+    exploration_decay: float = 1.0
+    #: floor of the decayed ε (or T) (ours).
+    min_exploration: float = 0.0
+
+    def explorer(self) -> Explorer:
+        """The :class:`Explorer` these fields describe, at its initial level."""
+        level = self.epsilon if self.exploration == "epsilon_greedy" else self.temperature
+        return Explorer(self.exploration, level, self.exploration_decay, self.min_exploration)
+
+
+class Explorer:
+    """ε-greedy or Boltzmann selection whose ε (or T) decays geometrically episode by episode.
+
+    Parameters
+    ----------
+    kind
+        ``"epsilon_greedy"`` or ``"boltzmann"``.
+    level
+        The initial ε or temperature.
+    decay, floor
+        After each episode (:meth:`end_episode`) ``level ← max(floor, decay · level)``.
+    """
+
+    KINDS = ("epsilon_greedy", "boltzmann")
+
+    def __init__(self, kind: str, level: float, decay: float = 1.0, floor: float = 0.0):
+        if kind not in self.KINDS:
+            raise ValueError(f"unknown exploration '{kind}': one of {', '.join(self.KINDS)}")
+        self.kind = kind
+        self.level = float(level)
+        self.decay = float(decay)
+        self.floor = float(floor)
 
     def select(self, q: Array, rng: np.random.Generator) -> Array:
-        return boltzmann(q, self.temperature, rng)
+        """One choice per row of ``q[..., A]``."""
+        if self.kind == "epsilon_greedy":
+            return epsilon_greedy(q, self.level, rng)
+        return boltzmann(q, self.level, rng)
 
     def probabilities(self, q: Array) -> Array:
-        return boltzmann_probabilities(q, self.temperature)
+        """π(a) per row of ``q[..., A]``."""
+        if self.kind == "epsilon_greedy":
+            return epsilon_greedy_probabilities(q, self.level)
+        return boltzmann_probabilities(q, self.level)
 
-    def scaled(self, factor: float) -> Boltzmann:
-        """The same strategy with T multiplied by ``factor`` (for decay schedules)."""
-        return Boltzmann(self.temperature * factor)
-
-
-#: what a learner's config accepts as its exploration strategy.
-Exploration = EpsilonGreedy | Boltzmann
+    def end_episode(self) -> None:
+        """Decay ε (or T) once."""
+        self.level = max(self.floor, self.level * self.decay)
