@@ -95,7 +95,9 @@ class _Block:
     cols: slice  #: their columns in the membership matrix / output-term axis
 
     def params(self, theta: Array) -> Array:
-        return theta[self.start : self.start + self.n * self.p].reshape(self.n, self.p)
+        """[n, p] for one parameter vector [P]; [B, n, p] for one a row [B, P]."""
+        flat = theta[..., self.start : self.start + self.n * self.p]
+        return flat.reshape(*theta.shape[:-1], self.n, self.p)
 
     @property
     def param_slice(self) -> slice:
@@ -172,13 +174,17 @@ class _Output:
             self._compile_grid(ops.resolution, ops.implication, ops.aggregation)
 
     def refresh(self, theta: Array) -> None:
-        """Recompute what depends on the parameters only (called when they have changed)."""
+        """Recompute what depends on one parameter vector only (called when it has changed)."""
         if self.defuzzifier in GRID_DEFUZZIFIERS:
             self.T = self.grid_terms(theta)
         elif self.blocks:
-            self.centres = np.concatenate([b.family.centre(b.params(theta)) for b in self.blocks])
+            self.centres = self.term_centres(theta)
             if self.linear is None:
                 self.rule_centres = self.centres[self.cterm]
+
+    def term_centres(self, theta: Array) -> Array:
+        """Centres of the non-linear consequent terms, [n] (or [B, n] for a population)."""
+        return np.concatenate([b.family.centre(b.params(theta)) for b in self.blocks], axis=-1)
 
     # -- grid (Mamdani) -------------------------------------------------------------------------
     def _compile_grid(self, resolution: int, implication: str, aggregation: str) -> None:
@@ -199,9 +205,13 @@ class _Output:
         self.group_starts = starts
 
     def grid_terms(self, theta: Array) -> Array:
-        """Consequent memberships on the grid, [n_terms, G]."""
-        G = self.grid[:, None]
-        return np.concatenate([b.family.value(G, b.params(theta)) for b in self.blocks], axis=1).T
+        """Consequent memberships on the grid, [n_terms, G] (or [B, n_terms, G])."""
+        if theta.ndim == 1:
+            G = self.grid[:, None]
+            return np.concatenate([b.family.value(G, b.params(theta)) for b in self.blocks], 1).T
+        G = self.grid[None, :, None]
+        parts = [b.family.value(G, b.params(theta)[:, None]) for b in self.blocks]
+        return np.concatenate(parts, axis=2).transpose(0, 2, 1)
 
     def _implicated(self, w: Array, T: Array) -> tuple[Array, Array]:
         """Per-group strengths W [B, n_u] (or per rule) and implicated sets I [B, n_u, G]."""
@@ -211,15 +221,18 @@ class _Output:
                 W = np.maximum.reduceat(ws, self.group_starts, axis=1)
             else:
                 W = np.add.reduceat(ws, self.group_starts, axis=1)
-            Tu = T[self.used_terms]
         else:
             W = w[:, self.rules]
-            Tu = T[self.cterm]
+        Tu = self._term_rows(T)
         if self.implication == "min":
-            I = np.minimum(W[:, :, None], Tu[None, :, :])
+            I = np.minimum(W[:, :, None], Tu)
         else:
-            I = W[:, :, None] * Tu[None, :, :]
+            I = W[:, :, None] * Tu
         return W, I
+
+    def _term_rows(self, T: Array) -> Array:
+        """The consequent sets each implicated row uses: by group, or by rule."""
+        return np.take(T, self.used_terms if self.grouped else self.cterm, axis=-2)
 
     def _aggregate(self, I: Array) -> Array:
         return I.max(axis=1) if self.aggregation == "max" else I.sum(axis=1)
@@ -267,28 +280,33 @@ class _Output:
     # -- rule-wise (weighted average, sum, LMOM) ----------------------------------------------
     def rule_values(self, theta: Array, X: Array, ws: Array) -> tuple[Array, Array | None]:
         """z_r [B or 1, R_o] for this output's rules and, for LMOM, ∂z_r/∂w_r."""
+        population = theta.ndim == 2
         if self.defuzzifier != "lmom":
             if self.linear is None:
+                if population:
+                    return self.term_centres(theta)[:, self.cterm], None
                 return self.rule_centres[None, :], None
-            C = self.linear.params(theta)
             B = X.shape[0]
-            terms = np.concatenate(
-                [np.broadcast_to(self.centres, (B, len(self.centres))), X @ C[:, :-1].T + C[:, -1]]
-                if self.blocks
-                else [X @ C[:, :-1].T + C[:, -1]],
-                axis=1,
-            )
-            return terms[:, self.cterm], None
+            C = self.linear.params(theta)
+            if population:
+                linear = np.einsum("bi,bti->bt", X, C[..., :-1]) + C[..., -1]
+            else:
+                linear = X @ C[:, :-1].T + C[:, -1]
+            parts = [linear]
+            if self.blocks:
+                centres = self.term_centres(theta) if population else self.centres
+                parts.insert(0, np.broadcast_to(centres, (B, centres.shape[-1])))
+            return np.concatenate(parts, axis=1)[:, self.cterm], None
         if len(self.block_rules) == 1:  # the usual case: one family of consequent labels
             b, _, local = self.block_rules[0]
-            mid, dmid, _ = b.family.cut_mid(b.params(theta)[local], ws, self.lo, self.hi)
+            P = np.take(b.params(theta), local, axis=-2)
+            mid, dmid, _ = b.family.cut_mid(P, ws, self.lo, self.hi)
             return mid, dmid
         z = np.empty_like(ws)
         dz = np.empty_like(ws)
         for b, sel, local in self.block_rules:
-            z[:, sel], dz[:, sel], _ = b.family.cut_mid(
-                b.params(theta)[local], ws[:, sel], self.lo, self.hi
-            )
+            P = np.take(b.params(theta), local, axis=-2)
+            z[:, sel], dz[:, sel], _ = b.family.cut_mid(P, ws[:, sel], self.lo, self.hi)
         return z, dz
 
     def evaluate(self, theta: Array, X: Array, w: Array) -> tuple[Array, Array]:
@@ -296,12 +314,12 @@ class _Output:
             B = X.shape[0]
             return np.full(B, self.default), np.zeros(B, dtype=bool)
         if self.defuzzifier in GRID_DEFUZZIFIERS:
-            T = self.T
+            T = self.T if theta.ndim == 1 else self.grid_terms(theta)
             B = X.shape[0]
-            chunk = max(1, _GRID_CHUNK_ELEMENTS // (T.size * max(len(self.used_terms), 1)))
+            chunk = max(1, _GRID_CHUNK_ELEMENTS // (T.shape[-1] * len(self.rules)))
             ys, fs = [], []
             for s in range(0, B, chunk):
-                _, I = self._implicated(w[s : s + chunk], T)
+                _, I = self._implicated(w[s : s + chunk], T if T.ndim == 2 else T[s : s + chunk])
                 y, f = self._defuzzify_grid(self._aggregate(I))
                 ys.append(y)
                 fs.append(f)
@@ -359,11 +377,13 @@ class _Output:
                 gt = g_z[:, sel] @ onehot  # [B, n_lin]
                 Xe = np.concatenate([X, np.ones((B, 1))], axis=1)
                 d_theta[:, b.param_slice] += (gt[:, :, None] * Xe[:, None, :]).reshape(B, -1)
-                dy_dx += gt @ b.params(theta)[:, :-1]
+                C = b.params(theta)[..., :-1]
+                dy_dx += np.einsum("bt,bti->bi" if C.ndim == 3 else "bt,ti->bi", gt, C)
                 continue
             P = b.params(theta)
             if self.defuzzifier == "lmom":
-                _, _, dP = b.family.cut_mid(P[local], ws[:, sel], self.lo, self.hi)
+                Pr = np.take(P, local, axis=-2)
+                _, _, dP = b.family.cut_mid(Pr, ws[:, sel], self.lo, self.hi)
             else:
                 dP = _centre_jacobian(b, P)[local][None, :, :]
             contrib = g_z[:, sel, None] * dP  # [B, R_sel, p]
@@ -376,7 +396,7 @@ class _Output:
                 f"the '{self.defuzzifier}' defuzzifier is piecewise constant on its grid: "
                 "it has no gradient (use centroid, wavg, wsum or lmom)"
             )
-        T = self.T  # [n_t, G]
+        T = self.T if theta.ndim == 1 else self.grid_terms(theta)  # [n_t, G] or [B, n_t, G]
         W, I = self._implicated(w, T)  # [B, n_u, G]
         m = self._aggregate(I)
         area = m @ self.v
@@ -392,12 +412,12 @@ class _Output:
             np.put_along_axis(dm_dI, win[:, None, :], 1.0, axis=1)
         else:
             dm_dI = np.ones_like(I)
-        Tu = T[self.used_terms] if self.grouped else T[self.cterm]
+        Tu = self._term_rows(T)
         if self.implication == "min":
-            dI_dW = (W[:, :, None] < Tu[None]).astype(float)
+            dI_dW = (W[:, :, None] < Tu).astype(float)
             dI_dT = 1.0 - dI_dW
         else:
-            dI_dW = np.broadcast_to(Tu[None], I.shape)
+            dI_dW = np.broadcast_to(Tu, I.shape)
             dI_dT = np.broadcast_to(W[:, :, None], I.shape)
         g_I = dy_dm[:, None, :] * dm_dI  # [B, n_u, G]
         g_W = (g_I * dI_dW).sum(axis=2)  # [B, n_u]
@@ -420,12 +440,16 @@ class _Output:
             g_term = np.einsum("brg,rt->btg", g_T, self.rule_term)
         np.add.at(dy_dw, (slice(None), self.rules), g_r)
         # ∂T/∂params on the grid
-        G = self.grid[:, None]
         for b in self.blocks:
-            dP = b.family.d_params(G, b.params(theta))  # [G, n, p]
-            d_theta[:, b.param_slice] += np.einsum(
-                "btg,gtk->btk", g_term[:, b.cols, :], dP
-            ).reshape(len(ws), -1)
+            if theta.ndim == 1:
+                dP = b.family.d_params(self.grid[:, None], b.params(theta))  # [G, n, p]
+                spec = "btg,gtk->btk"
+            else:
+                dP = b.family.d_params(self.grid[None, :, None], b.params(theta)[:, None])
+                spec = "btg,bgtk->btk"
+            d_theta[:, b.param_slice] += np.einsum(spec, g_term[:, b.cols, :], dP).reshape(
+                len(ws), -1
+            )
         return y, fired, dy_dw, dy_dx
 
 
@@ -596,20 +620,36 @@ class CompiledFIS:
                 )
         return np.minimum(np.maximum(X, self.lo), self.hi), single
 
-    def _refresh(self) -> list:
-        """Per-term coefficients derived from :attr:`params`, recomputed only after they change."""
-        key = self.params.tobytes()
+    def _theta(self, params, B: int) -> Array:
+        """The parameters to evaluate with: :attr:`params`, or a population ``[B, n_params]``."""
+        if params is None:
+            return self.params
+        theta = np.asarray(params, dtype=float)
+        if theta.shape == (self.params.size,):
+            return theta
+        if theta.shape != (B, self.params.size):
+            raise InputError(
+                f"params must be [{self.params.size}] or one row a state [{B}, "
+                f"{self.params.size}], got {theta.shape}"
+            )
+        return theta
+
+    def _prepared_terms(self, theta: Array) -> list:
+        """Per-term coefficients of the input terms. For a single parameter vector they are
+        cached, with the outputs' parameter-only quantities, until the vector changes."""
+        if theta.ndim == 2:
+            return [b.family.prepare(b.params(theta)) for b in self.blocks]
+        key = theta.tobytes()
         if key != self._params_key:
-            theta = self.params
             self._prepared = [b.family.prepare(b.params(theta).copy()) for b in self.blocks]
             for o in self.outputs:
                 o.refresh(theta)
             self._params_key = key
         return self._prepared
 
-    def memberships(self, X: Array) -> Array:
+    def memberships(self, X: Array, theta: Array | None = None) -> Array:
         """μ of every input term, [B, n_terms] (columns: :attr:`term_keys`), of prepared inputs."""
-        prepared = self._refresh()
+        prepared = self._prepared_terms(self.params if theta is None else theta)
         if len(self.blocks) == 1:
             return self.blocks[0].family.value_prepared(
                 X.take(self._block_vars[0], axis=1), prepared[0]
@@ -650,35 +690,40 @@ class CompiledFIS:
     def _weigh(self, w: Array) -> Array:
         return w * self.weights if self._weighted else w
 
-    def _forward(self, Xp: Array) -> tuple[Array, Array, Array, Array]:
+    def _forward(self, Xp: Array, theta: Array) -> tuple[Array, Array, Array, Array]:
         """Memberships, strengths, outputs and fired mask of prepared inputs."""
-        M = self.memberships(Xp)
+        M = self.memberships(Xp, theta)
         w = self._weigh(self._strengths(self._slots(M)))
         if self.n_outputs == 1:
-            y, f = self.outputs[0].evaluate(self.params, Xp, w)
+            y, f = self.outputs[0].evaluate(theta, Xp, w)
             return M, w, y[:, None], f[:, None]
         Y = np.empty((Xp.shape[0], self.n_outputs))
         F = np.empty((Xp.shape[0], self.n_outputs), dtype=bool)
         for o in self.outputs:
-            Y[:, o.index], F[:, o.index] = o.evaluate(self.params, Xp, w)
+            Y[:, o.index], F[:, o.index] = o.evaluate(theta, Xp, w)
         return M, w, Y, F
 
-    def strengths(self, X) -> Array:
+    def strengths(self, X, params=None) -> Array:
         """Rule strengths [B, R] (or [R] for a single state)."""
         Xp, single = self._prepare(X)
-        w = self._weigh(self._strengths(self._slots(self.memberships(Xp))))
+        M = self.memberships(Xp, self._theta(params, len(Xp)))
+        w = self._weigh(self._strengths(self._slots(M)))
         return w[0] if single else w
 
-    def evaluate(self, X) -> Evaluation:
-        """Outputs, rule strengths, memberships and the fired mask of a batch."""
+    def evaluate(self, X, params=None) -> Evaluation:
+        """Outputs, rule strengths, memberships and the fired mask of a batch.
+
+        ``params`` (optional): a parameter vector to use instead of :attr:`params`, or one a row
+        ``[B, n_params]`` — a population of agents evaluated in one call.
+        """
         Xp, _ = self._prepare(X)
-        M, w, Y, F = self._forward(Xp)
+        M, w, Y, F = self._forward(Xp, self._theta(params, len(Xp)))
         return Evaluation(Y, w, M, F)
 
-    def __call__(self, X) -> Array:
-        """Outputs [B, n_outputs] (or [n_outputs] for a single state)."""
+    def __call__(self, X, params=None) -> Array:
+        """Outputs [B, n_outputs] (or [n_outputs] for a single state); ``params`` as evaluate."""
         Xp, single = self._prepare(X)
-        Y = self._forward(Xp)[2]
+        Y = self._forward(Xp, self._theta(params, len(Xp)))[2]
         return Y[0] if single else Y
 
     # -- gradients ------------------------------------------------------------------------------
@@ -705,17 +750,19 @@ class CompiledFIS:
             J = np.where(self.is_or[None, :, None], Jd, J)
         return J * self.used
 
-    def gradient(self, X) -> Gradient:
+    def gradient(self, X, params=None) -> Gradient:
         """Outputs with ∂y/∂params [B, n_out, n_params] and ∂y/∂x [B, n_out, n_in].
 
         Analytic, through the defuzzifier, the rule weights, the connective, the hedges and the
         membership functions. Grid defuzzifiers other than the centroid are piecewise constant
-        and raise ``NotImplementedError``.
+        and raise ``NotImplementedError``. ``params`` as in :meth:`evaluate` (with a population,
+        row b's derivative is with respect to row b's parameters).
         """
         Xraw = np.asarray(X, dtype=float)
         Xp, _ = self._prepare(X)
         B = Xp.shape[0]
-        M = self.memberships(Xp)
+        theta = self._theta(params, B)
+        M = self.memberships(Xp, theta)
         G = self._slots(M)
         w_raw = self._strengths(G)
         w = self._weigh(w_raw)
@@ -730,12 +777,12 @@ class CompiledFIS:
         F = np.empty((B, self.n_outputs), dtype=bool)
         inside = ((Xraw.reshape(B, -1) >= self.lo) & (Xraw.reshape(B, -1) <= self.hi)).astype(float)
         for o in self.outputs:
-            y, f, dy_dw, dy_dx_direct = o.gradient(self.params, Xp, w, d_theta[:, o.index])
+            y, f, dy_dw, dy_dx_direct = o.gradient(theta, Xp, w, d_theta[:, o.index])
             Y[:, o.index], F[:, o.index] = y, f
             # ∂y/∂M_t = Σ_slots ∂y/∂w_r ∂w_r/∂G0_rs [slot is term t]
             dy_dM = (dy_dw[:, :, None] * J).reshape(B, -1) @ self._scatter  # [B, n_terms]
             for block, vars_ in zip(self.blocks, self._block_vars, strict=False):
-                P = block.params(self.params)
+                P = block.params(theta)
                 xs = Xp[:, vars_]
                 g = dy_dM[:, block.cols]
                 d_theta[:, o.index, block.param_slice] += (

@@ -2,7 +2,8 @@
 
 Every family works on a block of terms of that family at once: ``x`` is ``[B, n]`` (each column
 the crisp value of the variable the term belongs to) and ``P`` is ``[n, p]`` (a row of parameters a
-term, in the order of :data:`fuzzyrl.fuzzy.model.SHAPE_PARAM_NAMES`). Each family gives
+term, in the order of :data:`fuzzyrl.fuzzy.model.SHAPE_PARAM_NAMES`) — or ``[B, n, p]``, one
+parameter set a row (a population of agents evaluated together). Each family gives
 
 * ``value(x, P)``  → μ ``[B, n]``
 * ``d_x(x, P)``    → ∂μ/∂x ``[B, n]``
@@ -66,8 +67,8 @@ class Family:
 
 
 def _bshape(x: Array, P: Array) -> tuple[int, ...]:
-    """Shape of a block's memberships: x [B, n] or [B, 1] against n terms."""
-    return np.broadcast_shapes(np.shape(x), (P.shape[0],))
+    """Shape of a block's memberships: x [B, n] (or [B, 1]) against P [n, p] (or [B, n, p])."""
+    return np.broadcast_shapes(np.shape(x), P.shape[:-1])
 
 
 #: the slope used for a vertical edge: finite, so that 0 · slope stays 0 at the edge itself.
@@ -97,13 +98,13 @@ class Triangle(Family):
     shape, n_params = "triangle", 3
 
     def prepare(self, P):
-        return _plateau_prepare(P[:, 1], P[:, 1], P[:, 1] - P[:, 0], P[:, 2] - P[:, 1])
+        return _plateau_prepare(P[..., 1], P[..., 1], P[..., 1] - P[..., 0], P[..., 2] - P[..., 1])
 
     def value_prepared(self, x, prep):
         return _plateau_value(x, prep)
 
     def _pieces(self, x, P):
-        a, b, c = P[:, 0], P[:, 1], P[:, 2]
+        a, b, c = P[..., 0], P[..., 1], P[..., 2]
         il = _safe_inv(b - a)
         ir = _safe_inv(c - b)
         on_left = (x > a) & (x < b)
@@ -125,11 +126,11 @@ class Triangle(Family):
         return out
 
     def centre(self, P):
-        return P[:, 1].copy()
+        return P[..., 1].copy()
 
     def cut_mid(self, P, w, lo, hi):
         # cut = [a + w (b - a), c - w (c - b)]  →  mid = (a + c)/2 + w (2b - a - c)/2
-        a, b, c = P[:, 0], P[:, 1], P[:, 2]
+        a, b, c = P[..., 0], P[..., 1], P[..., 2]
         mid = 0.5 * (a + c) + 0.5 * w * (2.0 * b - a - c)
         dP = np.empty((*w.shape, 3))
         dP[..., 0] = 0.5 * (1.0 - w)
@@ -144,13 +145,13 @@ class Trapezoid(Family):
     shape, n_params = "trapezoid", 4
 
     def prepare(self, P):
-        return _plateau_prepare(P[:, 1], P[:, 2], P[:, 1] - P[:, 0], P[:, 3] - P[:, 2])
+        return _plateau_prepare(P[..., 1], P[..., 2], P[..., 1] - P[..., 0], P[..., 3] - P[..., 2])
 
     def value_prepared(self, x, prep):
         return _plateau_value(x, prep)
 
     def _pieces(self, x, P):
-        a, b, c, d = P[:, 0], P[:, 1], P[:, 2], P[:, 3]
+        a, b, c, d = P[..., 0], P[..., 1], P[..., 2], P[..., 3]
         il = _safe_inv(b - a)
         ir = _safe_inv(d - c)
         on_left = (x > a) & (x < b)
@@ -171,10 +172,10 @@ class Trapezoid(Family):
         return out
 
     def centre(self, P):
-        return 0.5 * (P[:, 1] + P[:, 2])
+        return 0.5 * (P[..., 1] + P[..., 2])
 
     def cut_mid(self, P, w, lo, hi):
-        a, b, c, d = P[:, 0], P[:, 1], P[:, 2], P[:, 3]
+        a, b, c, d = P[..., 0], P[..., 1], P[..., 2], P[..., 3]
         mid = 0.5 * (a + d) + 0.5 * w * (b - a + c - d)
         dP = np.empty((*w.shape, 4))
         dP[..., 0] = 0.5 * (1.0 - w)
@@ -190,15 +191,15 @@ class Gaussian(Family):
     shape, n_params = "gaussian", 2
 
     def value(self, x, P):
-        z = (x - P[:, 0]) / P[:, 1]
+        z = (x - P[..., 0]) / P[..., 1]
         return np.exp(-0.5 * z * z)
 
     def d_x(self, x, P):
-        m, s = P[:, 0], P[:, 1]
+        m, s = P[..., 0], P[..., 1]
         return -self.value(x, P) * (x - m) / (s * s)
 
     def d_params(self, x, P):
-        m, s = P[:, 0], P[:, 1]
+        m, s = P[..., 0], P[..., 1]
         mu = self.value(x, P)
         out = np.empty((*_bshape(x, P), 2))
         out[..., 0] = mu * (x - m) / (s * s)
@@ -206,11 +207,11 @@ class Gaussian(Family):
         return out
 
     def centre(self, P):
-        return P[:, 0].copy()
+        return P[..., 0].copy()
 
     def cut_mid(self, P, w, lo, hi):
         # symmetric: the α-cut is centred on the mean (inside the range it is clipped to).
-        mid = np.broadcast_to(P[:, 0], w.shape).astype(float)
+        mid = np.broadcast_to(P[..., 0], w.shape).astype(float)
         dP = np.zeros((*w.shape, 2))
         dP[..., 0] = 1.0
         return mid, np.zeros(w.shape), dP
@@ -222,7 +223,7 @@ class Bell(Family):
     shape, n_params = "bell", 3
 
     def _q(self, x, P):
-        a, b, c = P[:, 0], P[:, 1], P[:, 2]
+        a, b, c = P[..., 0], P[..., 1], P[..., 2]
         u = np.abs((x - c) / a)
         return u, u ** (2.0 * b)
 
@@ -231,7 +232,7 @@ class Bell(Family):
         return 1.0 / (1.0 + q)
 
     def d_x(self, x, P):
-        _a, b, c = P[:, 0], P[:, 1], P[:, 2]
+        _a, b, c = P[..., 0], P[..., 1], P[..., 2]
         _, q = self._q(x, P)
         mu = 1.0 / (1.0 + q)
         dx = x - c
@@ -239,7 +240,7 @@ class Bell(Family):
         return np.where(dx == 0.0, 0.0, -mu * mu * 2.0 * b * q / safe)
 
     def d_params(self, x, P):
-        a, b, _c = P[:, 0], P[:, 1], P[:, 2]
+        a, b, _c = P[..., 0], P[..., 1], P[..., 2]
         u, q = self._q(x, P)
         mu2 = (1.0 / (1.0 + q)) ** 2
         logu = np.log(np.where(u > 0.0, u, 1.0))
@@ -250,10 +251,10 @@ class Bell(Family):
         return out
 
     def centre(self, P):
-        return P[:, 2].copy()
+        return P[..., 2].copy()
 
     def cut_mid(self, P, w, lo, hi):
-        mid = np.broadcast_to(P[:, 2], w.shape).astype(float)
+        mid = np.broadcast_to(P[..., 2], w.shape).astype(float)
         dP = np.zeros((*w.shape, 3))
         dP[..., 2] = 1.0
         return mid, np.zeros(w.shape), dP
@@ -266,14 +267,14 @@ class Sigmoid(Family):
     has_cut = False
 
     def value(self, x, P):
-        return 1.0 / (1.0 + np.exp(-P[:, 0] * (x - P[:, 1])))
+        return 1.0 / (1.0 + np.exp(-P[..., 0] * (x - P[..., 1])))
 
     def d_x(self, x, P):
         mu = self.value(x, P)
-        return P[:, 0] * mu * (1.0 - mu)
+        return P[..., 0] * mu * (1.0 - mu)
 
     def d_params(self, x, P):
-        g, c = P[:, 0], P[:, 1]
+        g, c = P[..., 0], P[..., 1]
         s = self.value(x, P)
         s = s * (1.0 - s)
         out = np.empty((*_bshape(x, P), 2))
@@ -282,7 +283,7 @@ class Sigmoid(Family):
         return out
 
     def centre(self, P):
-        return P[:, 1].copy()
+        return P[..., 1].copy()
 
 
 class RightShoulder(Family):
@@ -292,7 +293,7 @@ class RightShoulder(Family):
     sign = 1.0
 
     def _ramp(self, x, P):
-        a, b = P[:, 0], P[:, 1]
+        a, b = P[..., 0], P[..., 1]
         inv = _safe_inv(b - a)
         t = (x - a) * inv
         return t if self.sign > 0 else 1.0 - t, inv
@@ -302,12 +303,12 @@ class RightShoulder(Family):
         return np.clip(t, 0.0, 1.0)
 
     def d_x(self, x, P):
-        a, b = P[:, 0], P[:, 1]
+        a, b = P[..., 0], P[..., 1]
         _, inv = self._ramp(x, P)
         return np.where((x > a) & (x < b), self.sign * inv, 0.0)
 
     def d_params(self, x, P):
-        a, b = P[:, 0], P[:, 1]
+        a, b = P[..., 0], P[..., 1]
         _, inv = self._ramp(x, P)
         inside = (x > a) & (x < b)
         out = np.empty((*_bshape(x, P), 2))
@@ -316,10 +317,10 @@ class RightShoulder(Family):
         return out
 
     def centre(self, P):
-        return P[:, 1].copy() if self.sign > 0 else P[:, 0].copy()
+        return P[..., 1].copy() if self.sign > 0 else P[..., 0].copy()
 
     def cut_mid(self, P, w, lo, hi):
-        a, b = P[:, 0], P[:, 1]
+        a, b = P[..., 0], P[..., 1]
         dP = np.empty((*w.shape, 2))
         if self.sign > 0:  # cut = [a + w (b - a), hi]
             mid = 0.5 * (a + w * (b - a) + hi)
@@ -345,7 +346,7 @@ class Singleton(Family):
     shape, n_params = "singleton", 1
 
     def value(self, x, P):
-        return (x == P[:, 0]).astype(float)
+        return (x == P[..., 0]).astype(float)
 
     def d_x(self, x, P):
         return np.zeros(_bshape(x, P))
@@ -354,11 +355,11 @@ class Singleton(Family):
         return np.zeros((*_bshape(x, P), 1))
 
     def centre(self, P):
-        return P[:, 0].copy()
+        return P[..., 0].copy()
 
     def cut_mid(self, P, w, lo, hi):
         return (
-            np.broadcast_to(P[:, 0], w.shape).astype(float),
+            np.broadcast_to(P[..., 0], w.shape).astype(float),
             np.zeros(w.shape),
             np.ones((*w.shape, 1)),
         )
