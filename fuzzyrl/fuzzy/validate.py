@@ -141,7 +141,10 @@ def _check_term(rb: RuleBase, section: str, var: Variable, term: Term) -> Iterat
     arity = SHAPE_ARITY[term.shape]
     if arity is None:  # linear: one coefficient an input, then the constant
         arity = len(rb.inputs) + 1
-        expected = f"{arity} (c_1 … c_{len(rb.inputs)} c_0, one per input plus the constant)"
+        coefficients = [f"c_{i}" for i in range(1, len(rb.inputs) + 1)]
+        if len(coefficients) > 3:
+            coefficients = ["c_1", "…", coefficients[-1]]
+        expected = f"{arity} ({' '.join(coefficients)} c_0: one per input, then the constant)"
     else:
         expected = f"{arity}"
     if len(term.params) != arity:
@@ -304,7 +307,7 @@ def _check_clause(
             path,
             f"unknown term '{term_name}' of '{var_name}'" + did_you_mean(term_name, var.term_names),
             offsets[1],
-            refers=((own, var_name),),
+            refers=((own, var_name, "terms"),),
         )
 
 

@@ -154,12 +154,14 @@ def _yaml_error(err: MarkedYAMLError, name: str) -> Problem:
     mark = err.problem_mark or err.context_mark
     line, col = (mark.line + 1, mark.column + 1) if mark is not None else (1, 1)
     problem = (err.problem or "").strip()
+    started = err.context_mark.line + 1 if err.context_mark else line
     dup = re.match(r'found duplicate key "(.*?)"', problem)
     if dup:
-        first = err.context_mark.line + 1 if err.context_mark else line
-        message = f"duplicate key '{dup.group(1)}' (in the mapping that starts on line {first})"
+        message = f"duplicate key '{dup.group(1)}' (in the mapping that starts on line {started})"
     else:
         context = (err.context or "").strip()
+        if context and err.context_mark and started != line:
+            context += f" that started on line {started}"
         message = f"not valid YAML: {problem}" + (f" ({context})" if context else "")
     return Problem(Location(name, line, col), message)
 

@@ -1,0 +1,26 @@
+# expect: 18: default 20 of 'force' must be a number inside its range [-10, 10]
+# an output default outside the range
+name: broken
+inputs:
+  theta:
+    range: [-0.21, 0.21]
+    terms:
+      NE1: triangle -0.21 -0.21 0
+      PO1: triangle 0 0.21 0.21
+  x:
+    range: [-2.4, 2.4]
+    terms:
+      NE3: triangle -2.4 -2.4 0
+      PO3: triangle 0 2.4 2.4
+outputs:
+  force:
+    range: [-10, 10]
+    default: 20  # <- the error
+    terms:
+      NL: triangle -15 -10 -5
+      ZE: triangle -5 0 5
+      PL: triangle 5 10 15
+operators: {conjunction: softmin, softmin_k: 10, defuzzifier: lmom}
+rules:
+  - if theta is PO1 then force is PL
+  - if theta is NE1 and x is PO3 then force is NL

@@ -1,0 +1,3 @@
+# expect: 1: empty file: expected a rulebase
+# only comments and blank lines
+
