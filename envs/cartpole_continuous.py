@@ -260,27 +260,14 @@ class CartPoleContinuousVectorEnv(
         "autoreset_mode": AutoresetMode.NEXT_STEP,
     }
 
-    def __init__(
-        self,
-        num_envs: int = 1,
-        force_mag: float = 10.0,
-        friction: bool = False,
-        cart_friction: float = 0.0005,
-        pole_friction: float = 0.000002,
-        max_episode_steps: int = 100_000,
-        sutton_barto_reward: bool = False,
-        render_mode: str | None = None,
-    ) -> None:
+    def __init__(self, num_envs: int = 1, **kwargs: Any) -> None:
+        """``kwargs`` are the arguments of :class:`CartPoleContinuousEnv`, with its defaults."""
+        template = CartPoleContinuousEnv(**kwargs)
         self.num_envs = num_envs
-        self.physics = CartPolePhysics(
-            force_mag=force_mag,
-            friction=friction,
-            cart_friction=cart_friction,
-            pole_friction=pole_friction,
-        )
-        self.max_episode_steps = max_episode_steps
-        self.sutton_barto_reward = sutton_barto_reward
-        self.render_mode = render_mode
+        self.physics = template.physics
+        self.max_episode_steps = template.max_episode_steps
+        self.sutton_barto_reward = template.sutton_barto_reward
+        self.render_mode = template.render_mode
         self.single_action_space = self.physics.action_space()
         self.action_space = batch_space(self.single_action_space, num_envs)
         self.single_observation_space = self.physics.observation_space()

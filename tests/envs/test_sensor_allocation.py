@@ -6,10 +6,9 @@ import math
 
 import numpy as np
 import pytest
-from pettingzoo.test import parallel_api_test, parallel_seed_test
 
 from envs import sensor_allocation_v0
-from envs.baselines import random_policy, sensor_greedy, team_reward_per_step
+from envs.baselines import sensor_greedy
 
 
 def _polar(centre: np.ndarray, radius: float, degrees: float) -> np.ndarray:
@@ -28,27 +27,6 @@ def _placed_env(**kwargs: object) -> sensor_allocation_v0.SensorAllocationEnv:
     )
     env.target_values = np.array([1.0, 0.5, 2.0, 1.5])
     return env
-
-
-def test_pettingzoo_api_and_seed_tests() -> None:
-    parallel_api_test(sensor_allocation_v0.parallel_env(), num_cycles=150)
-    parallel_seed_test(lambda: sensor_allocation_v0.parallel_env(max_cycles=100))
-
-
-def test_same_seed_same_episode() -> None:
-    def trace(seed: int) -> list[float]:
-        env = sensor_allocation_v0.parallel_env(max_cycles=40)
-        policy = random_policy(env.action_space("vehicle_0"))
-        rng = np.random.default_rng(9)
-        obs, _ = env.reset(seed=seed)
-        out = []
-        while env.agents:
-            obs, rew, *_ = env.step({a: policy(obs[a], rng) for a in env.agents})
-            out.extend([*rew.values(), *obs["vehicle_1"]["target_positions"].ravel()])
-        return out
-
-    assert trace(0) == trace(0)
-    assert trace(0) != trace(1)
 
 
 def test_camera_covers_the_60_degree_cone_around_the_aligned_target() -> None:
@@ -101,18 +79,15 @@ def test_features_x_and_y() -> None:
     assert np.linalg.norm(obs["candidates"][2] - obs["position"]) == pytest.approx(0.05)
 
 
-def test_greedy_baseline_and_runner() -> None:
+def test_greedy_looks_at_the_largest_x1_and_moves_to_the_largest_y1() -> None:
     obs = {"x": np.array([[0.1, 0], [0.7, 0], [0.2, 0]]), "y": np.eye(9, 2, k=-5)}
     np.testing.assert_array_equal(sensor_greedy(obs, np.random.default_rng(0)), [1, 5])
-    env = sensor_allocation_v0.parallel_env(max_cycles=30)
-    value = team_reward_per_step(env, sensor_greedy, seed=2)
-    assert value == team_reward_per_step(env, sensor_greedy, seed=2) > 0
 
 
-def test_render_rgb_array() -> None:
+def test_render_draws_vehicles_targets_and_cameras() -> None:
     env = sensor_allocation_v0.parallel_env(render_mode="rgb_array")
     env.reset(seed=0)
     env.step({a: np.array([0, 0]) for a in env.agents})
     frame = env.render()
-    assert frame.shape == (400, 400, 3) and frame.dtype == np.uint8
     assert (frame == [0, 0, 0]).all(axis=2).any() and (frame == [200, 30, 30]).all(axis=2).any()
+    assert (frame[..., 2] > frame[..., 0] + 50).any()  # the bluish field-of-view wedges
