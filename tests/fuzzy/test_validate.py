@@ -179,7 +179,7 @@ def test_tsk_consequents_need_weighted_defuzzifier() -> None:
     # a linear consequent has one coefficient per input plus the constant
     bad = (Term("NEG", "constant", (-1.0,)), Term("POS", "linear", (0.5,)))
     (msg,) = _messages(_with_output_terms(*bad, defuzzifier="wavg"))
-    assert "a linear takes 2 (c_1 … c_1 c_0" in msg and "has 1" in msg
+    assert "a linear takes 2 (c_1 c_0: one per input, then the constant)" in msg and "has 1" in msg
 
 
 def test_weighted_defuzzifier_refuses_mamdani_terms() -> None:
