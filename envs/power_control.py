@@ -129,6 +129,38 @@ class PowerControlModel:
         shape = (self.buffer_size + 1, len(self.interference_levels))
         return OptimalPolicy(gain, self.power_levels[actions].reshape(shape), values.reshape(shape))
 
+    def optimal_continuous_policy(
+        self, tol: float = 1e-9, max_iter: int = 200_000
+    ) -> OptimalPolicy:
+        """The optimum over every power in ``[0, max(power_levels)]``, by relative value iteration.
+
+        In state (b, k) with b > 0 the Bellman operator minimises ``α p − (1 − e^{−p/i}) Δ`` plus
+        a constant, where Δ is the cost-to-go saved by a success (drops included). This is convex
+        in p, with minimiser ``p* = i ln(Δ / (α i))`` when ``Δ > α i`` and 0 otherwise (clipped) —
+        the hump-shaped back-off of Bambos & Kandukuri, exactly.
+        """
+        kernel, drops = self._arrival_kernel()
+        backlog = np.arange(self.buffer_size + 1)
+        after_success = np.maximum(backlog - 1, 0)
+        interference = np.asarray(self.interference_levels)[None, :]
+        top = float(np.max(self.power_levels))
+        values = np.zeros((self.buffer_size + 1, interference.shape[1]))
+        for _ in range(max_iter):
+            future = kernel @ values.mean(axis=1) + self.overflow_cost * drops
+            fail = future[backlog][:, None]
+            saved = np.where(backlog > 0, fail[:, 0] - future[after_success], 0.0)[:, None]
+            worth = saved / (self.alpha * interference)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                power = np.where(worth > 1.0, interference * np.log(np.maximum(worth, 1.0)), 0.0)
+            power = np.clip(power, 0.0, top)
+            updated = self.alpha * power + backlog[:, None] + fail
+            updated = updated + np.expm1(-power / interference) * saved
+            diff = updated - values
+            values = updated - updated[0, 0]
+            if diff.max() - diff.min() < tol:
+                return OptimalPolicy(float((diff.max() + diff.min()) / 2), power, values)
+        raise RuntimeError(f"relative value iteration did not converge in {max_iter} sweeps")
+
 
 def stationary_average_cost(transitions: FloatArray, cost: FloatArray) -> float:
     """Average cost ``π · c`` of a unichain Markov chain with transition matrix ``transitions``."""
@@ -217,9 +249,11 @@ class PowerControlEnv(gym.Env[FloatArray, npt.NDArray[np.float32]]):
     4. the next interference i_{t+1} is drawn i.i.d.
 
     In the default "discrete interference" mode i_t is uniform over ``n_interference_levels``
-    equally spaced levels on ``interference_range``, and the env *is* the exported finite MDP
-    (:meth:`model`), so :meth:`optimal_policy` gives the floor of the average cost over the power
-    grid ``power_levels``. With ``n_interference_levels=None`` i_t is uniform on the range.
+    equally spaced levels on ``interference_range`` (``linspace``), and the env *is* the exported
+    finite MDP (:meth:`model`): ``optimal_policy()`` is the optimum over the power grid
+    ``linspace(0, max_power, n_power_levels)`` and ``optimal_policy(continuous=True)`` the exact
+    optimum over all powers in ``[0, max_power]`` — the floor of the env's average cost. With
+    ``discrete_interference=False`` i_t is uniform on the range and the model an approximation.
 
     ## Action Space
 
@@ -252,7 +286,8 @@ class PowerControlEnv(gym.Env[FloatArray, npt.NDArray[np.float32]]):
     | ``alpha`` | 1.0 | power cost weight α (ours) |
     | ``overflow_cost`` | 20.0 | cost L per dropped packet (ours) |
     | ``interference_range`` | (0.25, 8.0) | support of the uniform interference (ours) |
-    | ``n_interference_levels`` | 6 | discrete levels, or None for continuous (ours) |
+    | ``n_interference_levels`` | 6 | interference levels of the model (ours) |
+    | ``discrete_interference`` | True | draw i_t from the levels, else uniform (ours) |
     | ``max_power`` | 10.0 | upper end of the action box (ours) |
     | ``n_power_levels`` | 101 | grid ``linspace(0, max_power, n)`` of the exported model (ours) |
     | ``max_episode_steps`` | 100 000 | truncation (ours) |
@@ -267,7 +302,8 @@ class PowerControlEnv(gym.Env[FloatArray, npt.NDArray[np.float32]]):
         alpha: float = 1.0,
         overflow_cost: float = 20.0,
         interference_range: tuple[float, float] = (0.25, 8.0),
-        n_interference_levels: int | None = 6,
+        n_interference_levels: int = 6,
+        discrete_interference: bool = True,
         max_power: float = 10.0,
         n_power_levels: int = 101,
         max_episode_steps: int = 100_000,
@@ -280,11 +316,12 @@ class PowerControlEnv(gym.Env[FloatArray, npt.NDArray[np.float32]]):
         self.alpha = float(alpha)
         self.overflow_cost = float(overflow_cost)
         self.interference_range = (low, high)
-        self.n_interference_levels = n_interference_levels
+        self.n_interference_levels = int(n_interference_levels)
+        self.discrete_interference = discrete_interference
         self.max_power = float(max_power)
         self.n_power_levels = int(n_power_levels)
         self.max_episode_steps = int(max_episode_steps)
-        self.interference_levels = np.linspace(low, high, n_interference_levels or 2)
+        self.interference_levels = np.linspace(low, high, self.n_interference_levels)
         self.action_space = spaces.Box(0.0, self.max_power, shape=(1,), dtype=np.float32)
         self.observation_space = spaces.Box(
             np.array([0.0, low]), np.array([float(self.buffer_size), high]), dtype=np.float64
@@ -309,12 +346,16 @@ class PowerControlEnv(gym.Env[FloatArray, npt.NDArray[np.float32]]):
         """Export ``P[s, a, s']`` and ``C[s, a]``; see :class:`PowerControlModel` for indexing."""
         return self.model().arrays()
 
-    def optimal_policy(self) -> OptimalPolicy:
-        """Optimal ``(average_cost, policy[b, k], values[b, k])`` of :meth:`model` (RVI)."""
-        return self.model().optimal_policy()
+    def optimal_policy(self, continuous: bool = False) -> OptimalPolicy:
+        """Optimal ``(average_cost, policy[b, k], values[b, k])`` of :meth:`model` (RVI).
+
+        Over the power grid, or with ``continuous=True`` over every power in ``[0, max_power]``.
+        """
+        model = self.model()
+        return model.optimal_continuous_policy() if continuous else model.optimal_policy()
 
     def _draw_interference(self) -> float:
-        if self.n_interference_levels is None:
+        if not self.discrete_interference:
             return float(self.np_random.uniform(*self.interference_range))
         return float(self.interference_levels[self.np_random.integers(self.n_interference_levels)])
 

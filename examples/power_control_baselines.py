@@ -2,7 +2,8 @@
 
 For each arrival rate the script builds ``fuzzyrl/PowerControl-v0`` with its default parameters,
 solves the discretised model by relative value iteration, picks the best constant power and the
-best back-off heuristic by exact sweeps on the model, then simulates the zero, best-constant,
+best back-off heuristic by exact sweeps on the model (and the exact optimum over continuous powers,
+the env's floor), then simulates the zero, best-constant,
 heuristic and optimal policies in the env (``--steps`` slots from each of ``--seeds`` seeds; a seed
 gives every policy the same arrivals and interference). It writes ``DIR/results.json`` and the
 table ``DIR/results.md``::
@@ -44,7 +45,11 @@ def evaluate_rate(rate: float, seeds: int, steps: int) -> dict[str, float]:
         "heuristic": hump_backoff_table(model, urgency, env.max_power),
         "optimal": optimum.policy,
     }
-    row: dict[str, float] = {"best_constant_power": power, "heuristic_urgency": urgency}
+    row: dict[str, float] = {
+        "best_constant_power": power,
+        "heuristic_urgency": urgency,
+        "continuous_floor_exact": env.optimal_policy(continuous=True).average_cost,
+    }
     for name, table in tables.items():
         policy = table_policy(table, env.interference_levels)
         runs = [simulate_average_cost(env, policy, steps, seed) for seed in range(seeds)]
@@ -61,8 +66,8 @@ def markdown(rates: list[float], rows: list[dict[str, float]], seeds: int, steps
         "(exact model value in brackets).",
         "",
         "| λ | zero | best constant (power) | heuristic (urgency) | optimal (RVI) "
-        "| optimal / heuristic |",
-        "|---|---|---|---|---|---|",
+        "| continuous floor | optimal / heuristic |",
+        "|---|---|---|---|---|---|---|",
     ]
     for rate, row in zip(rates, rows, strict=True):
         cells = [
@@ -72,6 +77,7 @@ def markdown(rates: list[float], rows: list[dict[str, float]], seeds: int, steps
         cells[1] += f" (p = {row['best_constant_power']:.2f})"
         cells[2] += f" (u = {row['heuristic_urgency']:.2f})"
         ratio = row["optimal_exact"] / row["heuristic_exact"]
+        cells.append(f"[{row['continuous_floor_exact']:.4f}]")
         lines.append(f"| {rate:.1f} | " + " | ".join(cells) + f" | {ratio:.3f} |")
     return "\n".join(lines) + "\n"
 

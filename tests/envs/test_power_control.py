@@ -109,11 +109,26 @@ def test_optimal_policy_cost_is_reached_in_simulation() -> None:
     assert env.model().policy_cost(optimum.policy) == pytest.approx(optimum.average_cost, rel=1e-6)
 
 
+@pytest.mark.parametrize("rate", [0.1, 0.6])
+def test_continuous_optimum_is_the_limit_of_finer_power_grids(rate: float) -> None:
+    coarse = PowerControlEnv(arrival_rate=rate, n_power_levels=11).optimal_policy().average_cost
+    fine = PowerControlEnv(arrival_rate=rate, n_power_levels=401).optimal_policy().average_cost
+    env = PowerControlEnv(arrival_rate=rate)
+    floor = env.optimal_policy(continuous=True)
+    assert floor.average_cost < fine < coarse
+    assert fine - floor.average_cost < 0.05 * (coarse - floor.average_cost)
+    assert env.model().policy_cost(floor.policy) == pytest.approx(floor.average_cost, rel=1e-7)
+    hump = floor.policy[1]  # backlog 1: power rises with interference, then backs off
+    peak = int(np.argmax(hump))
+    assert 0 < peak < len(hump) - 1 and hump[-1] < hump[peak]
+
+
 @pytest.mark.parametrize("rate", RATES)
 def test_optimal_beats_every_baseline(rate: float) -> None:
     env = PowerControlEnv(arrival_rate=rate)
     model = env.model()
     optimal = env.optimal_policy().average_cost
+    assert env.optimal_policy(continuous=True).average_cost <= optimal
     zero = model.policy_cost(constant_power_table(model, 0.0))
     _, constant = best_constant_power(model)
     _, heuristic = best_hump_backoff(model, env.max_power)
@@ -147,7 +162,7 @@ def test_check_env_and_same_seed_same_episode() -> None:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # advisory: the power box is not normalised
         check_env(PowerControlEnv())
-        check_env(PowerControlEnv(n_interference_levels=None))
+        check_env(PowerControlEnv(discrete_interference=False))
 
     def episode(seed: int) -> list[tuple[float, ...]]:
         env = gym.make("fuzzyrl/PowerControl-v0", arrival_rate=0.5)
