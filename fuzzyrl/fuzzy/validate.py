@@ -182,10 +182,6 @@ def _check_variable(rb: RuleBase, section: str, var: Variable) -> Iterator[Findi
                 f"default {_fmt(var.default)} of '{var.name}' must be a number inside its range "
                 f"[{_fmt(rng[0])}, {_fmt(rng[1])}]",
             )
-    if section == "inputs" and var.default is not None:
-        yield Finding(
-            (*path, "default"), f"'default' is only for outputs ('{var.name}' is an input)"
-        )
     if not var.terms:
         yield Finding((*path, "terms"), f"variable '{var.name}' has no terms")
     seen: set[str] = set()

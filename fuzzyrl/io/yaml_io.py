@@ -372,7 +372,9 @@ class _Reader:
         assert isinstance(node, CommentedMap)
         rng = self.range(path, node, name)
         default = None
-        if node.get("default") is not None:
+        if section == "inputs" and "default" in node:
+            self.fail((*path, "default"), f"'default' is only for outputs ('{name}' is an input)")
+        elif node.get("default") is not None:
             default = self.number((*path, "default"), node["default"], f"default of '{name}'")
         terms: list[Term] = []
         tpath = (*path, "terms")

@@ -194,17 +194,15 @@ def test_lmom_needs_alpha_cut() -> None:
     assert _messages(_with_output_terms(*ok, defuzzifier="lmom")) == []
 
 
-def test_default_inside_range_and_only_on_outputs() -> None:
+def test_default_inside_range() -> None:
     rb = _base()
     out = replace(rb.outputs[0], default=2.0)
     assert _messages(rb.replace(outputs=(out,))) == [
         "default 2 of 'y' must be a number inside its range [-1, 1]"
     ]
     assert _messages(rb.replace(outputs=(replace(out, default=None),))) == []
-    inp = replace(rb.inputs[0], default=1.0)
-    assert _messages(rb.replace(inputs=(inp,))) == [
-        "'default' is only for outputs ('x' is an input)"
-    ]
+    # an input's default means nothing to the engine: allowed in Python (the file format refuses it)
+    assert _messages(rb.replace(inputs=(replace(rb.inputs[0], default=1.0),))) == []
 
 
 def test_needs_inputs_outputs_and_terms() -> None:
