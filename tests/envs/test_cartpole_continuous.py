@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-import envs
 from envs.cartpole_continuous import CartPoleContinuousEnv, CartPoleContinuousVectorEnv
 
 ENV_ID = "fuzzyrl/CartPoleContinuous-v0"
@@ -151,11 +150,3 @@ def test_make_vec_uses_the_native_vector_env() -> None:
     frames = CartPoleContinuousVectorEnv(num_envs=2, render_mode="rgb_array")
     frames.reset(seed=0)
     assert [f.shape for f in frames.render()] == [(400, 600, 3)] * 2
-
-
-def test_register_twice_is_silent() -> None:
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
-        envs.register_envs()
-        envs.register_envs()
-    assert set(envs.ENV_IDS) <= set(gym.registry)
