@@ -27,7 +27,10 @@ def random_policy(space: spaces.Discrete | spaces.MultiDiscrete) -> AgentPolicy:
 
 
 def tileworld_greedy(obs: Observation, _rng: np.random.Generator) -> int:
-    """Move to the candidate cell of highest perceived demand potential (ignores the others)."""
+    """Move to the candidate cell of highest perceived demand potential (ignores the others).
+
+    Ties go to the lowest action, so an agent that perceives no source stays where it is.
+    """
     return int(np.argmax(obs["demand_potential"]))
 
 
