@@ -5,35 +5,41 @@
 # interference. A zero-order Takagi-Sugeno-Kang rulebase: each rule's consequent is a constant
 # p1..p6, and the power is their average weighted by the rule strengths. ACFRL learns p1..p6.
 #
-# Ranges and label parameters are ours (not published): a buffer of 20 packets, interference
-# uniform in [0.1, 1] (success probability of a slot 1 - exp(-power / interference)). The start
-# p_k = 1 is flat; Bambos & Kandukuri's optimal policy is hump-shaped in the interference, with a
-# hump that grows with the backlog.
+# Ranges and label parameters are ours (not published), in the units of fuzzyrl/PowerControl-v0
+# with its defaults: a buffer of 10 packets, interference in [0.25, 8] (success probability of a
+# slot 1 - exp(-power / interference)), power in [0, 10]. The labels were chosen by a direct
+# search of the six consequents on the env's exact model (examples/acfrl_power_control.py):
+# * backlog SMALL is 0 at an empty buffer, so an empty buffer fires no rule and the power is the
+#   output's default 0 (sending nothing costs nothing); SMALL peaks at 1 packet and LARGE is
+#   full from 3 packets on (the backlogs a queue with arrival rates 0.1 .. 0.6 mostly visits);
+# * interference MEDIUM peaks at 2.5, where the optimal power of a short queue is highest.
+# The start p_k = 3 is flat; Bambos & Kandukuri's optimal policy is hump-shaped in the
+# interference, with a hump that grows with the backlog.
 name: power-control-actor
 description: ACFRL actor for transmitter power control (backlog x interference -> power, 6 rules)
 inputs:
   backlog:
-    range: [0, 20]              # packets in the buffer (ours: buffer size 20)
+    range: [0, 10]              # packets in the buffer (the env's buffer size 10)
     terms:
-      SMALL: lshoulder 0 20
-      LARGE: rshoulder 0 20
+      SMALL: triangle 0 1 3
+      LARGE: rshoulder 1 3
   interference:
-    range: [0.1, 1]             # channel interference (ours)
+    range: [0.25, 8]            # channel interference (the env's interference range)
     terms:
-      SMALL: lshoulder 0.1 0.55
-      MEDIUM: triangle 0.1 0.55 1
-      LARGE: rshoulder 0.55 1
+      SMALL: lshoulder 0.25 2.5
+      MEDIUM: triangle 0.25 2.5 8
+      LARGE: rshoulder 2.5 8
 outputs:
   power:
-    range: [0, 5]               # transmit power (ours)
-    default: 0
+    range: [0, 10]              # transmit power (the env's action box)
+    default: 0                  # no rule fires at an empty buffer
     terms:                      # the learned parameters of the actor
-      p1: constant 1
-      p2: constant 1
-      p3: constant 1
-      p4: constant 1
-      p5: constant 1
-      p6: constant 1
+      p1: constant 3
+      p2: constant 3
+      p3: constant 3
+      p4: constant 3
+      p5: constant 3
+      p6: constant 3
 operators:
   conjunction: product
   defuzzifier: wavg             # power = sum_k w_k p_k / sum_k w_k
