@@ -25,6 +25,7 @@ _SPECS: dict[str, dict[str, str]] = {
         "vector_entry_point": "envs.cartpole_continuous:CartPoleContinuousVectorEnv",
     },
     "fuzzyrl/PowerControl-v0": {"entry_point": "envs.power_control:PowerControlEnv"},
+    "fuzzyrl/FuzzyNavigation-v0": {"entry_point": "envs.fuzzy_navigation:FuzzyNavigationEnv"},
 }
 
 ENV_IDS: tuple[str, ...] = tuple(_SPECS)

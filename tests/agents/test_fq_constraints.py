@@ -1,0 +1,79 @@
+"""Berenji's FQ-learning with fuzzy constraints on the fuzzy navigation task."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import envs  # noqa: F401  (registers fuzzyrl/FuzzyNavigation-v0)
+from fuzzyrl.agents.fq_constraints import FQConstraints, FQConstraintsConfig
+from fuzzyrl.train.loop import episode_seed
+
+
+def greedy_test(agent, env, episodes):
+    """Episodes of the greedy policy: how many violated the hard constraint, how many arrived."""
+    violated = arrived = 0
+    for i in range(episodes):
+        obs, _ = env.reset(seed=episode_seed(agent.seed, i, stream=1))
+        hit = False
+        while True:
+            obs, _, terminated, truncated, info = env.step(agent.predict(obs))
+            hit |= info["violation"]
+            if terminated or truncated:
+                break
+        violated += hit
+        arrived += terminated
+    return violated, arrived
+
+
+@pytest.fixture(scope="module")
+def trained():
+    env = gym.make("fuzzyrl/FuzzyNavigation-v0")
+    n_s, n_a = env.observation_space.n, env.action_space.n
+    out = {}
+    for use in (True, False):
+        agent = FQConstraints(n_s, n_a, seed=0, config=FQConstraintsConfig(use_constraint=use))
+        agent.learn(env, total_episodes=600)
+        out[use] = agent
+    return env, out
+
+
+def test_the_greedy_policy_never_violates_the_hard_constraint(trained):
+    env, agents = trained
+    violated, arrived = greedy_test(agents[True], env, 1000)
+    assert violated == 0
+    assert arrived == 1000  # and it still reaches the door's vicinity every time
+
+
+def test_without_the_constraint_the_same_learner_violates_it(trained):
+    env, agents = trained
+    violated, arrived = greedy_test(agents[False], env, 1000)
+    assert arrived == 1000
+    assert violated > 500  # the shortest way runs through the hazard
+
+
+def test_fq_values_are_capped_by_the_constraint(trained):
+    env, agents = trained
+    u = env.unwrapped
+    agent = agents[True]
+    for cell in range(u.observation_space.n):
+        assert (agent.FQ[cell] <= u.constraint(cell) + 1e-12).all()
+    # moves into the hazard's core keep FQ = 0; the detour has value
+    core = np.flatnonzero(u.clearance(u._cells) == 0.0)
+    into_core = np.isin(u._next, core)
+    assert (agent.FQ[into_core] == 0.0).all()
+    start = int(u._starts[0])
+    assert agent.FQ[start].max() > 0.0
+
+
+def test_the_update_is_the_confluence_with_the_constraint():
+    cfg = FQConstraintsConfig(gamma=0.5, learning_rate=1.0)
+    agent = FQConstraints(2, 2, config=cfg)
+    agent.on_episode_start(0, {"constraint": np.array([0.3, 1.0])})
+    agent.FQ[1] = [0.8, 0.2]
+    agent.observe(0, 0, 0.1, 1, False, False, {"constraint": np.array([1.0, 1.0])})
+    assert agent.FQ[0, 0] == pytest.approx(0.3)  # min(0.1 + 0.5·0.8, 0.3)
+    agent.on_episode_start(0, {"constraint": np.array([0.3, 1.0])})
+    agent.observe(0, 1, 0.1, 1, True, False, {"constraint": np.array([1.0, 1.0])})
+    assert agent.FQ[0, 1] == pytest.approx(0.1)  # terminated: no bootstrap
