@@ -1,0 +1,667 @@
+"""Hyper-parameter sweeps: a grid or random search over an experiment's settings × seeds.
+
+A sweep file names an experiment file and the settings to vary, by dotted key into it::
+
+    experiment: garic_cartpole.yaml     # relative to this file
+    search: grid                        # or random (then `samples:` and optionally `search_seed:`)
+    parameters:
+      config.eta: [0.5, 1.0]            # grid: a list of values
+      config.beta: [0.1, 0.2]
+      # random: {uniform: [lo, hi]}, {log_uniform: [lo, hi]}, {choice: [...]} or a list (a choice)
+    seeds: [0, 1]                       # or n_seeds: 2 (seeds 0..n-1); default: the experiment's
+    backend: local                      # or ray
+    workers: 2                          # default: the machine's cores
+    out: runs/garic_eta                 # relative to this file; default runs/<this file's stem>
+
+Every (point, seed) pair is a *trial* with a stable id (:func:`trial_id`, a hash of the point
+and the seed) and its own run folder ``OUT/trials/<id>/``, into which the experiment runner
+writes its run; the trial's ``result.json`` (id, point, seed and the run's final metrics) is
+written atomically after everything else, and a trial is finished exactly when that file is
+there. Running the sweep again skips finished trials and starts unfinished ones afresh (their
+folder, half-written by a killed run, is emptied first), so a killed sweep loses nothing that
+had finished and redoes nothing.
+
+Random points are drawn from ``numpy.random.default_rng(search_seed)`` in the file's parameter
+order, so the same sweep file always gives the same trials.
+
+Backends: ``local`` runs the trials in a :class:`~concurrent.futures.ProcessPoolExecutor`
+(spawn context); ``ray`` in a Ray Tune function trainable (:mod:`fuzzyrl.train.sweep_ray`,
+``pip install fuzzyrl[ray]``). Both call :func:`run_trial`, and the aggregate is built from the
+trials' ``result.json`` files alone, so both give the same files:
+
+* ``OUT/trials.csv`` — a row a trial: its id, the point, the seed and the final metrics;
+* ``OUT/summary.csv`` — a row a point: for each metric the mean over seeds and the half-width of
+  its 95 % confidence interval (Student t with n − 1 degrees of freedom), also printed as a table;
+* ``OUT/learning_curves.png`` — episode return against steps, mean ± std across seeds a point.
+
+A bad sweep file is reported like a bad rulebase: a :class:`~fuzzyrl.errors.RulebaseError` of
+located problems (unknown keys with the nearest valid one, values of the wrong kind, dotted keys
+the experiment does not have, values the experiment loader refuses — each at its line in the
+sweep file).
+"""
+
+from __future__ import annotations
+
+import csv
+import hashlib
+import io
+import itertools
+import json
+import math
+import os
+import shutil
+from collections.abc import Callable, Iterator, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, field, replace
+from multiprocessing import get_context
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from ruamel.yaml.comments import CommentedMap, CommentedSeq
+
+from fuzzyrl.errors import FuzzyRLError, Problem, RulebaseError, did_you_mean
+from fuzzyrl.fuzzy.model import Location
+from fuzzyrl.io.yaml_io import _is_number, _read_text, _Reader, _type_name
+from fuzzyrl.train.atomic import atomic_write
+from fuzzyrl.train.callbacks import write_csv
+
+SWEEP_KEYS = (
+    "experiment",
+    "search",
+    "samples",
+    "search_seed",
+    "parameters",
+    "seeds",
+    "n_seeds",
+    "backend",
+    "workers",
+    "out",
+)
+SEARCHES = ("grid", "random")
+BACKENDS = ("local", "ray")
+DISTRIBUTIONS = ("uniform", "log_uniform", "choice")
+#: experiment keys a sweep sets itself (its seeds, and a run folder a trial).
+RESERVED = ("seeds", "out")
+
+RESULT = "result.json"
+
+Log = Callable[[str], None]
+
+
+class BackendError(FuzzyRLError, RuntimeError):
+    """A backend cannot run here (Ray not installed, or too old)."""
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """One swept setting: a grid's values, or the distribution a random search draws from.
+
+    ``kind`` is ``grid`` or ``choice`` (``values`` are the values), ``uniform`` or
+    ``log_uniform`` (``values`` are the bounds ``(lo, hi)``).
+    """
+
+    key: str
+    kind: str
+    values: tuple[Any, ...]
+    where: Location = field(default_factory=Location, compare=False)
+
+    def sample(self, rng: np.random.Generator) -> Any:
+        """One value drawn from ``rng``."""
+        if self.kind == "uniform":
+            return float(rng.uniform(*self.values))
+        if self.kind == "log_uniform":
+            lo, hi = self.values
+            return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
+        return self.values[int(rng.integers(len(self.values)))]
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One experiment run: a point of the search and a seed, into its own folder.
+
+    Plain data (strings, numbers, a dict) so that it pickles to a worker process or a Ray
+    trial unchanged.
+    """
+
+    id: str
+    point: dict[str, Any]
+    seed: int
+    experiment: str  #: absolute path of the experiment file
+    directory: str  #: absolute path of the trial's run folder
+
+    @property
+    def result_path(self) -> Path:
+        return Path(self.directory) / RESULT
+
+    def label(self) -> str:
+        """``key=value, ..., seed=s`` for progress lines."""
+        return ", ".join(
+            [*(f"{k}={_short(v)}" for k, v in self.point.items()), f"seed={self.seed}"]
+        )
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A loaded sweep file (see the module docstring); paths are absolute."""
+
+    source: Path
+    experiment: Path
+    parameters: tuple[Parameter, ...]
+    seeds: tuple[int, ...]
+    out: Path
+    search: str = "grid"
+    samples: int = 0
+    search_seed: int = 0
+    backend: str = "local"
+    workers: int | None = None
+
+    def points(self) -> list[dict[str, Any]]:
+        """The search's points in a fixed order: the grid's product, or the random draws."""
+        if self.search == "grid":
+            grid = itertools.product(*(p.values for p in self.parameters))
+            return [dict(zip(self.keys, values, strict=True)) for values in grid]
+        rng = np.random.default_rng(self.search_seed)
+        return [{p.key: p.sample(rng) for p in self.parameters} for _ in range(self.samples)]
+
+    @property
+    def keys(self) -> tuple[str, ...]:
+        return tuple(p.key for p in self.parameters)
+
+    def trials(self) -> list[Trial]:
+        """Every (point, seed) trial, points first; duplicate points (a random choice drawn
+        twice) are one trial."""
+        out: dict[str, Trial] = {}
+        for point in self.points():
+            for seed in self.seeds:
+                tid = trial_id(point, seed)
+                out.setdefault(
+                    tid,
+                    Trial(tid, point, seed, str(self.experiment), str(self.out / "trials" / tid)),
+                )
+        return list(out.values())
+
+
+def trial_id(point: Mapping[str, Any], seed: int) -> str:
+    """A stable 12-hex-digit id of a (point, seed): the same wherever and whenever computed."""
+    text = json.dumps({"point": dict(point), "seed": int(seed)}, sort_keys=True)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:12]
+
+
+def _short(value: Any) -> str:
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
+
+
+def _plain(value: Any) -> Any:
+    """A YAML value as plain Python data (lists, dicts, str, int, float, bool, None)."""
+    if isinstance(value, CommentedMap):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, CommentedSeq):
+        return [_plain(v) for v in value]
+    if isinstance(value, bool) or value is None:
+        return value
+    if isinstance(value, int):
+        return int(value)
+    if isinstance(value, float):
+        return float(value)
+    return str(value)
+
+
+# -- the experiment runner ----------------------------------------------------------------------
+def _load_experiment(path: Path, overrides: Mapping[str, Any]) -> Any:
+    from fuzzyrl.train.experiment import load_experiment
+
+    return load_experiment(path, overrides=overrides)
+
+
+def _experiment_keys() -> tuple[str, ...]:
+    from fuzzyrl.train.experiment import EXPERIMENT_KEYS
+
+    return tuple(EXPERIMENT_KEYS)
+
+
+def _run_experiment(trial: Trial) -> dict[str, float]:
+    from fuzzyrl.train.experiment import run_experiment
+
+    experiment = _load_experiment(Path(trial.experiment), trial.point)
+    return dict(run_experiment(experiment, trial.seed, trial.directory, progress_bar=False))
+
+
+def _curve_of(directory: Path) -> tuple[np.ndarray, np.ndarray] | None:
+    """(steps at each episode's end, the episode's return) of a finished run, if it logged them."""
+    path = directory / "metrics.csv"
+    if not path.exists():
+        return None
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    if not rows or "steps" not in rows[0] or "return" not in rows[0]:
+        return None
+    steps = np.array([float(r["steps"]) for r in rows])
+    returns = np.array([float(r["return"]) for r in rows])
+    return steps, returns
+
+
+# -- trials ---------------------------------------------------------------------------------
+def read_result(trial: Trial) -> dict[str, Any] | None:
+    """The trial's ``result.json`` if the trial finished, else None."""
+    try:
+        result = json.loads(trial.result_path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return result if isinstance(result, dict) and result.get("id") == trial.id else None
+
+
+def run_trial(trial: Trial) -> dict[str, Any]:
+    """Run one trial into its folder and return its result (what ``result.json`` holds).
+
+    A finished trial is not run again (its result is returned); an unfinished one starts from an
+    empty folder. ``result.json`` is written atomically after the run has written everything
+    else, so its presence means the whole run folder is complete.
+    """
+    done = read_result(trial)
+    if done is not None:
+        return done
+    directory = Path(trial.directory)
+    if directory.exists():
+        shutil.rmtree(directory)
+    directory.mkdir(parents=True)
+    metrics = _run_experiment(trial)
+    result = {
+        "id": trial.id,
+        "point": trial.point,
+        "seed": trial.seed,
+        "metrics": {k: float(v) for k, v in metrics.items()},
+    }
+    atomic_write(trial.result_path, json.dumps(result, indent=1) + "\n")
+    return result
+
+
+# -- backends -------------------------------------------------------------------------------
+def run_local(trials: Sequence[Trial], workers: int, log: Log) -> dict[str, str]:
+    """Run ``trials`` in a pool of ``workers`` spawned processes; returns id → error of those that
+    failed. Interrupted (Ctrl-C), the trials not yet started are cancelled."""
+    failed: dict[str, str] = {}
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=get_context("spawn"))
+    try:
+        futures = {pool.submit(run_trial, t): t for t in trials}
+        for done, future in enumerate(as_completed(futures), 1):
+            trial = futures[future]
+            try:
+                future.result()
+            except Exception as err:  # noqa: BLE001 - a failed trial must not stop the others
+                failed[trial.id] = f"{type(err).__name__}: {err}"
+            log(progress_line(done, len(trials), trial, failed.get(trial.id)))
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+    return failed
+
+
+def progress_line(done: int, total: int, trial: Trial, error: str | None) -> str:
+    """``[done/total] trial ID (point, seed) finished`` (or ``FAILED: error``)."""
+    status = "finished" if error is None else f"FAILED: {error}"
+    return f"[{done}/{total}] trial {trial.id} ({trial.label()}) {status}"
+
+
+# -- the sweep ------------------------------------------------------------------------------
+@dataclass
+class SweepOutcome:
+    """What :func:`run_sweep` did: trials skipped (already finished), run, failed; the summary."""
+
+    trials: list[Trial]
+    skipped: int
+    failed: dict[str, str]
+    summary: list[dict[str, Any]]
+    table: str
+
+    @property
+    def ok(self) -> bool:
+        return not self.failed
+
+
+def run_sweep(
+    sweep: Sweep,
+    backend: str | None = None,
+    workers: int | None = None,
+    address: str | None = None,
+    log: Log = print,
+) -> SweepOutcome:
+    """Run the sweep's unfinished trials, then write the aggregate (see the module docstring).
+
+    Parameters
+    ----------
+    sweep
+        The loaded sweep file (:func:`load_sweep`).
+    backend, workers
+        Override the file's ``backend`` and ``workers``.
+    address
+        Ray backend only: the address of a running Ray cluster to join (default: start a local
+        Ray instance with ``workers`` CPUs).
+    log
+        Where progress lines go.
+    """
+    backend = backend or sweep.backend
+    if backend not in BACKENDS:
+        raise ValueError(f"unknown backend {backend!r}" + did_you_mean(backend, BACKENDS))
+    trials = sweep.trials()
+    pending = [t for t in trials if read_result(t) is None]
+    n_workers = max(1, min(workers or sweep.workers or os.cpu_count() or 1, len(pending) or 1))
+    log(
+        f"sweep {sweep.source.name}: {len(trials)} trials, {len(trials) - len(pending)} already "
+        f"finished, {len(pending)} to run ({backend}, {n_workers} workers) -> {sweep.out}"
+    )
+    failed: dict[str, str] = {}
+    if pending and backend == "local":
+        failed = run_local(pending, n_workers, log)
+    elif pending:
+        from fuzzyrl.train.sweep_ray import run_ray
+
+        failed = run_ray(pending, n_workers, address, sweep.out, log)
+    summary, table = aggregate(sweep, trials)
+    return SweepOutcome(trials, len(trials) - len(pending), failed, summary, table)
+
+
+# -- the aggregate --------------------------------------------------------------------------
+def _point_key(point: Mapping[str, Any]) -> str:
+    return json.dumps(dict(point), sort_keys=True)
+
+
+def aggregate(sweep: Sweep, trials: Sequence[Trial]) -> tuple[list[dict[str, Any]], str]:
+    """Write ``trials.csv``, ``summary.csv`` and ``learning_curves.png`` from the finished trials'
+    results; returns the summary rows and the summary as a printable table."""
+    results = [(t, r) for t in trials if (r := read_result(t)) is not None]
+    metrics = list(dict.fromkeys(m for _, r in results for m in r["metrics"]))
+    rows = [{"trial": t.id, **t.point, "seed": t.seed, **r["metrics"]} for t, r in results]
+    groups: dict[str, list[tuple[Trial, dict[str, Any]]]] = {}
+    for t, r in results:
+        groups.setdefault(_point_key(t.point), []).append((t, r))
+    summary = [
+        _summary_row(members[0][0].point, [r["metrics"] for _, r in members], metrics)
+        for members in groups.values()
+    ]
+    if rows:
+        write_csv(sweep.out / "trials.csv", rows)
+        write_csv(sweep.out / "summary.csv", summary)
+        _plot_curves(sweep.out / "learning_curves.png", groups)
+    return summary, _table(summary, sweep.keys, metrics)
+
+
+def mean_ci95(values: Sequence[float]) -> tuple[float, float]:
+    """Mean and half-width of the 95 % confidence interval of the mean (Student t, n − 1 degrees
+    of freedom); the half-width is NaN for fewer than two values."""
+    from scipy import stats
+
+    x = np.asarray(values, dtype=np.float64)
+    if x.size == 0:
+        return math.nan, math.nan
+    if x.size < 2:
+        return float(x[0]), math.nan
+    half = stats.t.ppf(0.975, x.size - 1) * x.std(ddof=1) / math.sqrt(x.size)
+    return float(x.mean()), float(half)
+
+
+def _summary_row(
+    point: Mapping[str, Any], per_seed: list[dict[str, float]], metrics: list[str]
+) -> dict[str, Any]:
+    row: dict[str, Any] = {**point, "n_seeds": len(per_seed)}
+    for m in metrics:
+        values = [s[m] for s in per_seed if m in s and math.isfinite(s[m])]
+        row[f"{m}_mean"], row[f"{m}_ci95"] = mean_ci95(values)
+    return row
+
+
+def _table(summary: list[dict[str, Any]], keys: Sequence[str], metrics: list[str]) -> str:
+    """The summary as aligned text: the point, the number of seeds, each metric as mean ± CI."""
+    header = [*keys, "seeds", *(f"{m} (mean ± 95% CI)" for m in metrics)]
+    body = [
+        [
+            *(_short(row[k]) for k in keys),
+            str(row["n_seeds"]),
+            *(_mean_pm(row[f"{m}_mean"], row[f"{m}_ci95"]) for m in metrics),
+        ]
+        for row in summary
+    ]
+    widths = [max(len(r[i]) for r in [header, *body]) for i in range(len(header))]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)) for r in [header, *body]]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(line.rstrip() for line in lines)
+
+
+def _mean_pm(mean: float, half: float) -> str:
+    if math.isnan(mean):
+        return "-"
+    return f"{mean:.4g}" if math.isnan(half) else f"{mean:.4g} ± {half:.2g}"
+
+
+def _common_curve(curves: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:
+    """The seeds' curves on one step grid: at each step the return of the last episode that had
+    ended by then, over the steps every seed covers; returns (grid, [n_seeds, n_grid])."""
+    start = max(s[0] for s, _ in curves)
+    stop = min(s[-1] for s, _ in curves)
+    grid = np.linspace(start, stop, 200) if stop > start else np.array([stop])
+    values = np.stack([r[np.searchsorted(s, grid, side="right") - 1] for s, r in curves])
+    return grid, values
+
+
+def _plot_curves(path: Path, groups: Mapping[str, list[tuple[Trial, dict[str, Any]]]]) -> None:
+    """Mean ± std of the episode return across seeds, a line a point (skipped without curves)."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(7, 4.5), layout="constrained")
+    ax = fig.subplots()
+    drawn = False
+    for members in groups.values():
+        curves = [c for t, _ in members if (c := _curve_of(Path(t.directory))) is not None]
+        if not curves:
+            continue
+        grid, values = _common_curve(curves)
+        mean, std = values.mean(axis=0), values.std(axis=0)
+        point = members[0][0].point
+        label = ", ".join(f"{k}={_short(v)}" for k, v in point.items())
+        (line,) = ax.plot(grid, mean, label=f"{label} (n={len(curves)})")
+        ax.fill_between(grid, mean - std, mean + std, color=line.get_color(), alpha=0.2)
+        drawn = True
+    if not drawn:
+        return
+    ax.set_xlabel("steps")
+    ax.set_ylabel("episode return (mean ± std across seeds)")
+    ax.legend(fontsize="small")
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    atomic_write(path, buf.getvalue())
+
+
+# -- the sweep file -------------------------------------------------------------------------
+def _document(text: str, name: str) -> CommentedMap:
+    from fuzzyrl.io.yaml_io import _parse_document
+
+    return _parse_document(text, name)
+
+
+class _SweepReader:
+    """Reads a sweep document into a :class:`Sweep`, collecting located problems."""
+
+    def __init__(self, name: str, text: str):
+        self.reader = _Reader(name, text, _document(text, name))
+        self.doc = self.reader.doc
+        self.base = Path(name).resolve().parent
+
+    @property
+    def problems(self) -> list[Problem]:
+        return self.reader.problems
+
+    def fail(self, path: tuple[Any, ...], message: str) -> None:
+        self.reader.fail(path, message)
+
+    def integer(self, key: str, minimum: int) -> int | None:
+        if key not in self.doc:
+            return None
+        value = self.doc[key]
+        if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+            self.fail((key,), f"{key} must be an integer ≥ {minimum}, got {value!r}")
+            return None
+        return int(value)
+
+    def choice(self, key: str, options: tuple[str, ...]) -> str:
+        value = self.doc.get(key, options[0])
+        if value not in options:
+            self.fail((key,), f"unknown {key} {value!r}" + did_you_mean(str(value), options))
+            return options[0]
+        return str(value)
+
+    def path(self, key: str, default: str | None) -> Path | None:
+        value = self.doc.get(key, default)
+        if value is None:
+            self.fail((), f"missing key '{key}'")
+            return None
+        if not isinstance(value, str) or not value:
+            self.fail((key,), f"{key} must be a path, got {_type_name(value)}")
+            return None
+        return (self.base / value).resolve()
+
+    def seeds(self) -> tuple[int, ...] | None:
+        """The ``seeds`` list or ``range(n_seeds)``; None: the experiment's."""
+        n = self.integer("n_seeds", 1)
+        if "seeds" not in self.doc:
+            return None if n is None else tuple(range(n))
+        if "n_seeds" in self.doc:
+            self.fail(("n_seeds",), "give seeds or n_seeds, not both")
+        value = self.doc["seeds"]
+        ok = isinstance(value, CommentedSeq) and len(value) > 0
+        ok = ok and all(isinstance(s, int) and not isinstance(s, bool) and s >= 0 for s in value)
+        if not ok or len(set(value)) != len(value):
+            self.fail(("seeds",), f"seeds must be a list of distinct integers ≥ 0, got {value!r}")
+            return None
+        return tuple(int(s) for s in value)
+
+    def parameters(self, search: str) -> list[Parameter]:
+        node = self.doc.get("parameters")
+        if node is None:
+            self.fail((), "missing key 'parameters' (the dotted experiment keys to sweep)")
+            return []
+        if not isinstance(node, CommentedMap) or not node:
+            self.fail(("parameters",), f"parameters must be a non-empty mapping, got {node!r}")
+            return []
+        found = [self.parameter(str(k), v, search) for k, v in node.items()]
+        return [p for p in found if p is not None]
+
+    def parameter(self, key: str, node: Any, search: str) -> Parameter | None:
+        path = ("parameters", key)
+        where = self.reader.locate(path)
+        if isinstance(node, CommentedSeq):
+            if not node:
+                self.fail(path, f"{key}: the list of values is empty")
+                return None
+            return Parameter(
+                key, "grid" if search == "grid" else "choice", tuple(_plain(node)), where
+            )
+        dists = ", ".join(f"{{{d}: ...}}" for d in DISTRIBUTIONS)
+        if not isinstance(node, CommentedMap) or len(node) != 1:
+            self.fail(path, f"{key}: expected a list of values or one of {dists}, got {node!r}")
+            return None
+        ((kind, spec),) = node.items()
+        if kind not in DISTRIBUTIONS:
+            self.fail(
+                path, f"{key}: unknown distribution {kind!r}" + did_you_mean(kind, DISTRIBUTIONS)
+            )
+            return None
+        if search == "grid":
+            self.fail(
+                path,
+                f"{key}: a {{{kind}: ...}} distribution needs search: random "
+                "(a grid takes a list of values)",
+            )
+            return None
+        if not isinstance(spec, CommentedSeq) or not spec:
+            self.fail((*path, kind), f"{key}: {kind} takes a list, got {_type_name(spec)}")
+            return None
+        if kind == "choice":
+            return Parameter(key, kind, tuple(_plain(spec)), where)
+        lo_hi = [float(v) for v in spec if _is_number(v)]
+        if len(spec) != 2 or len(lo_hi) != 2 or not lo_hi[0] < lo_hi[1]:
+            self.fail((*path, kind), f"{key}: {kind} takes [lo, hi] with lo < hi, got {list(spec)}")
+            return None
+        if kind == "log_uniform" and lo_hi[0] <= 0:
+            self.fail((*path, kind), f"{key}: log_uniform needs lo > 0, got {lo_hi[0]}")
+            return None
+        return Parameter(key, kind, tuple(lo_hi), where)
+
+    def sweep(self) -> Sweep | None:
+        if not self.reader.mapping((), self.doc, "the sweep file", SWEEP_KEYS):
+            return None
+        search = self.choice("search", SEARCHES)
+        samples = self.integer("samples", 1)
+        search_seed = self.integer("search_seed", 0)
+        if search == "grid":
+            for key in ("samples", "search_seed"):
+                if key in self.doc:
+                    self.fail((key,), f"{key} is for search: random")
+        elif samples is None and "samples" not in self.doc:
+            self.fail(("search",), "search: random needs samples: (how many points to draw)")
+        experiment = self.path("experiment", None)
+        if experiment is not None and not experiment.is_file():
+            self.fail(("experiment",), f"experiment file not found: {experiment}")
+        stem = Path(self.reader.name).stem
+        sweep = Sweep(
+            source=Path(self.reader.name).resolve(),
+            experiment=experiment or Path(),
+            parameters=tuple(self.parameters(search)),
+            seeds=self.seeds() or (),
+            out=self.path("out", f"runs/{stem}") or Path(),
+            search=search,
+            samples=samples or 0,
+            search_seed=search_seed or 0,
+            backend=self.choice("backend", BACKENDS),
+            workers=self.integer("workers", 1),
+        )
+        return None if self.problems else sweep
+
+
+def _checked_values(p: Parameter, node: Any) -> Iterator[tuple[Any, tuple[Any, ...]]]:
+    """The values to try the experiment loader on (a list's values, a distribution's bounds),
+    each with its path in the sweep file (``node``: the parameter's node there)."""
+    path: tuple[Any, ...] = ("parameters", p.key)
+    if isinstance(node, CommentedMap):
+        path = (*path, p.kind)
+    for i, value in enumerate(p.values):
+        yield value, (*path, i)
+
+
+def load_sweep(path: str | os.PathLike[str]) -> Sweep:
+    """Load a sweep file and check it, and each swept value, against its experiment.
+
+    Raises
+    ------
+    RulebaseError
+        Listing every problem, each located in the sweep file (problems of the experiment file
+        itself are located in that file).
+    OSError
+        If the file cannot be read.
+    """
+    name = os.fspath(path)
+    reader = _SweepReader(name, _read_text(path, name))
+    sweep = reader.sweep()
+    if sweep is None:
+        raise RulebaseError(reader.problems)
+    base = _load_experiment(sweep.experiment, {})
+    keys = _experiment_keys()
+    for p in sweep.parameters:
+        head = p.key.split(".", 1)[0]
+        if head in RESERVED:
+            reader.fail(("parameters", p.key), f"'{head}' is set by the sweep, not swept")
+        elif head not in keys:
+            reader.fail(
+                ("parameters", p.key),
+                f"unknown experiment key '{head}' in '{p.key}'" + did_you_mean(head, keys),
+            )
+        else:
+            for value, where in _checked_values(p, reader.doc["parameters"][p.key]):
+                try:
+                    _load_experiment(sweep.experiment, {p.key: value})
+                except RulebaseError as err:
+                    for problem in err.problems:
+                        reader.fail(where, f"{p.key} = {value!r}: {problem.message}")
+    if reader.problems:
+        raise RulebaseError(reader.problems)
+    if not sweep.seeds:
+        sweep = replace(sweep, seeds=tuple(int(s) for s in base.seeds))
+    return sweep

@@ -1,0 +1,139 @@
+"""The Ray backend of :mod:`fuzzyrl.train.sweep`: the trials as a Ray Tune function trainable.
+
+Ray is an optional extra (``pip install fuzzyrl[ray]``); this module is the only one that imports
+it, and only when a sweep runs on the ``ray`` backend.
+
+Each Tune trial runs :func:`fuzzyrl.train.sweep.run_trial` — the same function as the local
+backend, writing the same run folder and ``result.json`` — and reports the trial's final metrics
+to Tune with ``ray.tune.report`` (the function-trainable API of Ray ≥ 2.41). The sweep's
+aggregate is then built from the ``result.json`` files, not from Tune's results, so both backends
+give identical files. Tune's own records go to ``OUT/ray/``.
+
+Without an address a local Ray instance is started with ``workers`` CPUs (no dashboard, workers'
+output not forwarded, Ray's logging at ERROR level, Tune's console output silent) and shut down
+at the end; with one, the sweep joins that running cluster and runs at most ``workers`` trials at
+a time.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+from fuzzyrl.train.sweep import BackendError, Trial, progress_line, run_trial
+
+#: the oldest Ray whose Tune has ``tune.report`` and ``tune.RunConfig``.
+MIN_RAY = (2, 41)
+
+
+def _trainable(config: dict[str, Any]) -> None:
+    """Tune's function trainable: run one trial, report its final metrics."""
+    from ray import tune
+
+    result = run_trial(Trial(**config["trial"]))
+    tune.report(dict(result["metrics"]))
+
+
+def _import_ray() -> Any:
+    try:
+        import ray
+    except ImportError:
+        raise BackendError(
+            "the ray backend needs Ray, which is not installed: pip install fuzzyrl[ray]"
+        ) from None
+    version = tuple(int(p) for p in ray.__version__.split(".")[:2] if p.isdigit())
+    if version < MIN_RAY:
+        raise BackendError(
+            f"the ray backend needs Ray ≥ {'.'.join(map(str, MIN_RAY))}, found {ray.__version__}: "
+            "pip install -U fuzzyrl[ray]"
+        )
+    return ray
+
+
+def run_ray(
+    trials: Sequence[Trial],
+    workers: int,
+    address: str | None,
+    out: Path,
+    log: Callable[[str], None],
+) -> dict[str, str]:
+    """Run ``trials`` as one Tune experiment; returns id → error of the trials that failed.
+
+    Parameters
+    ----------
+    trials
+        The unfinished trials.
+    workers
+        Trials run at the same time (and the CPUs of a local instance).
+    address
+        A running cluster to join (``ray.init(address=...)``); None starts a local instance.
+    out
+        The sweep's output folder (Tune's records go to ``out/ray``).
+    log
+        Where progress lines go.
+    """
+    ray = _import_ray()
+    os.environ.setdefault("RAY_AIR_NEW_OUTPUT", "0")  # the legacy reporter honours verbose=0
+    from ray import tune
+
+    if address is None:
+        ray.init(
+            num_cpus=workers,
+            include_dashboard=False,
+            log_to_driver=False,
+            logging_level=logging.ERROR,
+        )
+    else:
+        ray.init(address=address, log_to_driver=False, logging_level=logging.ERROR)
+    by_id = {t.id: t for t in trials}
+    failed: dict[str, str] = {}
+
+    class Progress(tune.Callback):  # type: ignore[misc, valid-type]
+        """A progress line as each trial ends."""
+
+        done = 0
+
+        def _line(self, trial: Any, error: str | None) -> None:
+            ours = by_id[trial.config["trial"]["id"]]
+            if error is not None:
+                failed[ours.id] = error
+            self.done += 1
+            log(progress_line(self.done, len(trials), ours, error))
+
+        def on_trial_complete(self, iteration: int, trials: Any, trial: Any, **info: Any) -> None:
+            self._line(trial, None)
+
+        def on_trial_error(self, iteration: int, trials: Any, trial: Any, **info: Any) -> None:
+            self._line(trial, _error_line(trial))
+
+    try:
+        tune.Tuner(
+            _trainable,
+            param_space={"trial": tune.grid_search([asdict(t) for t in trials])},
+            tune_config=tune.TuneConfig(
+                max_concurrent_trials=workers,
+                trial_dirname_creator=lambda t: t.config["trial"]["id"],
+            ),
+            run_config=tune.RunConfig(
+                name="tune",
+                storage_path=str(out.resolve() / "ray"),
+                verbose=0,
+                failure_config=tune.FailureConfig(max_failures=0),
+                callbacks=[Progress()],
+            ),
+        ).fit()
+    finally:
+        ray.shutdown()
+    return failed
+
+
+def _error_line(trial: Any) -> str:
+    """The last non-empty line of a failed Tune trial's error file (the trial's own exception)."""
+    path = getattr(trial, "error_file", None)
+    text = Path(path).read_text(encoding="utf-8") if path and Path(path).exists() else ""
+    lines = [line for line in text.splitlines() if line.strip()]
+    return lines[-1] if lines else "failed (see Tune's records in OUT/ray)"
