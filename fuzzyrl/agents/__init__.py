@@ -7,6 +7,7 @@
 
 from __future__ import annotations
 
+from fuzzyrl.agents.acfrl import ACFRL
 from fuzzyrl.agents.base import Agent, AgentConfig, ConfigError
 from fuzzyrl.agents.garic import GARIC, GARICConfig
 
@@ -33,6 +34,7 @@ def agent_class(name: str) -> type[Agent]:
 
 
 register_agent(GARIC)
+register_agent(ACFRL)
 
 __all__ = [
     "AGENTS",
