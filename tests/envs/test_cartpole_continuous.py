@@ -150,3 +150,20 @@ def test_make_vec_uses_the_native_vector_env() -> None:
     frames = CartPoleContinuousVectorEnv(num_envs=2, render_mode="rgb_array")
     frames.reset(seed=0)
     assert [f.shape for f in frames.render()] == [(400, 600, 3)] * 2
+
+
+def test_same_seed_same_episode() -> None:
+    def episode(seed: int) -> list[float]:
+        env = gym.make(ENV_ID, friction=True)
+        env.reset(seed=seed)
+        env.action_space.seed(seed)
+        trace: list[float] = []
+        done = False
+        while not done:
+            obs, reward, terminated, truncated, _ = env.step(env.action_space.sample())
+            trace.extend([*obs.tolist(), reward])
+            done = terminated or truncated
+        return trace
+
+    assert episode(0) == episode(0)
+    assert episode(0) != episode(1)
