@@ -1,0 +1,219 @@
+"""Fuzzy Q-learning (FQL) of Glorennec and Jouffe, with eligibility traces.
+
+Source: L. Jouffe, "Fuzzy inference system learning by reinforcement methods", IEEE Trans. SMC-C
+28(3), 1998 (after P. Y. Glorennec, 1994); ``spec/algorithms.md`` §4b.
+
+Each rule ``i`` of the rulebase has ``J`` candidate actions ``a[i, j]`` with values ``q[i, j]``.
+With ``ŵ_i(x) = w_i(x) / Σ_r w_r(x)`` the normalised rule strengths (one engine call a step:
+the strengths of ``x_{t+1}`` computed for the update are reused to act in ``x_{t+1}``):
+
+* every rule picks a candidate ``k_i`` (ε-greedy or Boltzmann on ``q[i, :]``, each rule
+  independently);
+* the global action is the strength-weighted sum of the chosen candidates
+  ``a(x) = Σ_i ŵ_i a[i, k_i]`` — not the most active rule's candidate;
+* ``Q(x, a) = Σ_i ŵ_i q[i, k_i]`` and ``V(x') = Σ_i ŵ_i(x') max_j q[i, j]`` — with the strengths
+  of the *next* state ``x'``;
+* ``δ = r + γ V(x') − Q(x, a)``, with ``V(x') = 0`` when the episode *terminated* (bootstrapped
+  when it was only truncated, Gymnasium's semantics);
+* eligibility traces ``e[i, j] ← γλ e[i, j] + ŵ_i(x)`` for ``j = k_i``, ``e[i, j] ← γλ e[i, j]``
+  otherwise, reset at the start of each episode; ``q ← q + β δ e``.
+
+Candidates and actions
+----------------------
+The rulebase has one output variable; its terms are the candidate actions shared by every rule
+(``a[i, j]`` = the centre of term ``j``, in file order), so a rule's written consequent only
+names where :meth:`FQL.rulebase` starts from. For a ``Box`` action space (one dimension) the
+weighted sum above is applied, clipped to the space. For a ``Discrete(n)`` action space the output
+has ``n`` terms (term ``j`` is action ``j``) and the weighted sum of the chosen candidates' one-hot
+vectors is a vote ``Σ_i ŵ_i [k_i = a]``; the action is its argmax (ours: for two actions this is
+the weighted sum of ``a ∈ {0, 1}`` rounded, the usual reading of FQL with binary actions).
+
+If no rule fires (``Σ w = 0``, possible only with a rulebase that does not cover its ranges) the
+output's default is applied (a uniformly random action for a ``Discrete`` space) and the step
+does not change ``q``.
+
+:meth:`FQL.rulebase` returns the learned controller as a rulebase: each rule's consequent is its
+greedy candidate (the written one where no candidate is better), which is what
+``predict(deterministic=True)`` applies.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Any, ClassVar
+
+import numpy as np
+from gymnasium import spaces
+
+from fuzzyrl.agents.base import Agent, AgentConfig
+from fuzzyrl.agents.exploration import ExplorationConfig
+from fuzzyrl.fuzzy.model import Consequent, RuleBase
+from fuzzyrl.fuzzy.terms import FAMILIES
+
+Array = np.ndarray
+
+__all__ = ["FQL", "FQLConfig"]
+
+
+@dataclass
+class FQLConfig(ExplorationConfig, AgentConfig):
+    """Hyper-parameters of FQL (Jouffe 1998 does not fix them for these tasks: all are ours).
+
+    The exploration fields (:class:`~fuzzyrl.agents.exploration.ExplorationConfig`) apply to
+    every rule's choice of candidate.
+    """
+
+    #: discount factor γ (ours).
+    gamma: float = 0.99
+    #: learning rate β (ours).
+    learning_rate: float = 0.1
+    #: trace decay λ (ours).
+    trace_decay: float = 0.9
+    #: initial value of every q[i, j] (ours).
+    q_init: float = 0.0
+
+
+class FQL(Agent):
+    """Jouffe's fuzzy Q-learning (see the module docstring for the equations).
+
+    Attributes
+    ----------
+    q : ndarray [R, J]
+        The values of the candidate actions of every rule.
+    candidates : ndarray [J]
+        The candidate actions (centres of the output's terms).
+    """
+
+    name: ClassVar[str] = "fql"
+    config_class: ClassVar[type[AgentConfig]] = FQLConfig
+    config: FQLConfig
+
+    def _setup(self) -> None:
+        rb = self.fis.rulebase
+        if len(rb.outputs) != 1:
+            raise ValueError(
+                f"FQL needs a rulebase with one output, '{rb.name}' has {len(rb.outputs)}"
+            )
+        out = rb.outputs[0]
+        self.candidates = np.array(
+            [FAMILIES[t.shape].centre(np.array([t.params], dtype=float))[0] for t in out.terms]
+        )
+        self.discrete = isinstance(self.action_space, spaces.Discrete)
+        if self.discrete:
+            if self.action_space.n != len(out.terms):
+                raise ValueError(
+                    f"a Discrete({self.action_space.n}) action space needs {self.action_space.n} "
+                    f"terms of '{out.name}', the rulebase has {len(out.terms)}"
+                )
+        elif not (
+            isinstance(self.action_space, spaces.Box) and self.action_space.shape in ((1,), ())
+        ):
+            raise ValueError("FQL acts on a Discrete or a one-dimensional Box action space")
+        self._default = float(out.default) if out.default is not None else float(np.mean(out.range))
+        self._written = np.array([out.term_names.index(r.consequents[0].term) for r in rb.rules])
+        R, J = self.fis.n_rules, len(out.terms)
+        self.q = np.full((R, J), float(self.config.q_init))
+        self.e = np.zeros((R, J))
+        self.explorer = self.config.explorer()
+        self._cache: tuple[Array, Array] | None = None  # (inputs, ŵ) of the last next state
+        self._step: tuple[Array, Array, float] | None = None  # (ŵ, k, Q(x, a)) of the last act
+
+    # -- fuzzy side ------------------------------------------------------------------------------
+    def normalised_strengths(self, obs: Any) -> Array:
+        """ŵ(x) [R] (all zero if no rule fires), reusing the last next state's strengths."""
+        x = self.inputs(obs)
+        if self._cache is not None and np.array_equal(self._cache[0], x):
+            return self._cache[1]
+        w = self.fis.strengths(x)
+        total = w.sum()
+        phi = w / total if total > 0.0 else np.zeros_like(w)
+        self._cache = (x, phi)
+        return phi
+
+    def _action(self, phi: Array, k: Array) -> Any:
+        """The global action of rule choices ``k`` at strengths ``ŵ``."""
+        if not phi.any():
+            if self.discrete:
+                return int(self.action_space.start + self.rng.integers(self.action_space.n))
+            return np.full(self.action_space.shape, self._default, dtype=self.action_space.dtype)
+        if self.discrete:
+            votes = np.bincount(k, weights=phi, minlength=len(self.candidates))
+            return int(self.action_space.start + np.argmax(votes))
+        a = float(phi @ self.candidates[k])
+        a = np.clip(a, self.action_space.low, self.action_space.high)
+        return np.asarray(a, dtype=self.action_space.dtype).reshape(self.action_space.shape)
+
+    def state_value(self, phi: Array) -> float:
+        """``V(x) = Σ_i ŵ_i(x) max_j q[i, j]``."""
+        return float(phi @ self.q.max(axis=1))
+
+    # -- hooks -----------------------------------------------------------------------------------
+    def on_episode_start(self, obs: Any, info: dict[str, Any]) -> None:
+        self.e[:] = 0.0
+
+    def act(self, obs: Any) -> Any:
+        phi = self.normalised_strengths(obs)
+        k = self.explorer.select(self.q, self.rng)
+        q_sa = float(phi @ self.q[np.arange(len(k)), k])
+        self._step = (phi, k, q_sa)
+        return self._action(phi, k)
+
+    def observe(
+        self,
+        obs: Any,
+        action: Any,
+        reward: float,
+        next_obs: Any,
+        terminated: bool,
+        truncated: bool,
+        info: dict[str, Any],
+    ) -> None:
+        phi, k, q_sa = self._step
+        phi_next = self.normalised_strengths(next_obs)
+        if not phi.any():
+            return
+        v_next = 0.0 if terminated else self.state_value(phi_next)
+        delta = float(reward) + self.config.gamma * v_next - q_sa
+        self.e *= self.config.gamma * self.config.trace_decay
+        self.e[np.arange(len(k)), k] += phi
+        self.q += self.config.learning_rate * delta * self.e
+
+    def on_episode_end(self, terminated: bool, truncated: bool, info: dict[str, Any]) -> None:
+        self.explorer.end_episode()
+
+    def predict(self, obs: Any, deterministic: bool = True) -> Any:
+        phi = self.normalised_strengths(obs)
+        k = np.argmax(self.q, axis=1) if deterministic else self.explorer.select(self.q, self.rng)
+        return self._action(phi, k)
+
+    # -- results and persistence -----------------------------------------------------------------
+    def greedy_choices(self) -> Array:
+        """Each rule's greedy candidate; the written consequent where no candidate beats it."""
+        rows = np.arange(len(self._written))
+        best = np.argmax(self.q, axis=1)
+        keep = self.q[rows, self._written] >= self.q[rows, best]
+        return np.where(keep, self._written, best)
+
+    def rulebase(self) -> RuleBase:
+        """The learned controller: every rule's consequent is its greedy candidate."""
+        rb = self.fis.to_rulebase()
+        out = rb.outputs[0]
+        rules = tuple(
+            replace(rule, consequents=(Consequent(out.name, out.terms[j].name),))
+            for rule, j in zip(rb.rules, self.greedy_choices(), strict=True)
+        )
+        return rb.replace(rules=rules)
+
+    def _arrays(self) -> dict[str, Array]:
+        return {**super()._arrays(), "q": self.q, "e": self.e}
+
+    def _set_arrays(self, arrays: dict[str, Array]) -> None:
+        super()._set_arrays(arrays)
+        self.q[:] = arrays["q"]
+        self.e[:] = arrays["e"]
+
+    def _scalars(self) -> dict[str, Any]:
+        return {"exploration_level": self.explorer.level}
+
+    def _set_scalars(self, scalars: dict[str, Any]) -> None:
+        self.explorer.level = float(scalars["exploration_level"])

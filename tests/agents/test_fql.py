@@ -1,0 +1,120 @@
+"""Fuzzy Q-learning (Jouffe): the published equations step by step, then learning."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from gymnasium import spaces
+
+from fuzzyrl import load_rulebase
+from fuzzyrl.agents.fql import FQL, FQLConfig
+
+#: two rules on one input: ŵ = (1 - x, x) on [0, 1]; candidates -1 and +1 (and a middle 0.5)
+TWO_RULES = """
+name: two
+inputs:
+  x:
+    range: [0, 1]
+    terms: {LO: triangle 0 0 1, HI: triangle 0 1 1}
+outputs:
+  u:
+    range: [-1, 1]
+    terms: {neg: singleton -1, half: singleton 0.5, pos: singleton 1}
+operators: {conjunction: product, defuzzifier: wavg}
+rules:
+  - if x is LO then u is neg
+  - if x is HI then u is pos
+"""
+
+
+def make(action_space=None, **cfg):
+    rb = load_rulebase("two.yaml", text=TWO_RULES)
+    box = spaces.Box(-1.0, 1.0, (1,), np.float32)
+    obs = spaces.Box(0.0, 1.0, (1,), np.float32)
+    return FQL(rb, obs, action_space or box, seed=0, config=FQLConfig(**cfg))
+
+
+def test_the_action_is_the_strength_weighted_sum_of_the_chosen_candidates():
+    agent = make(epsilon=0.0)
+    agent.q[:] = [[0.0, 0.0, 5.0], [0.0, 3.0, 0.0]]  # rule LO picks pos, rule HI picks half
+    a = agent.act(np.array([0.25]))  # ŵ = (0.75, 0.25)
+    assert a[0] == pytest.approx(0.75 * 1.0 + 0.25 * 0.5)  # not the most active rule's 1.0
+    phi, k, q_sa = agent._step
+    assert k.tolist() == [2, 1] and q_sa == pytest.approx(0.75 * 5 + 0.25 * 3)
+    assert agent.predict(np.array([0.25]))[0] == pytest.approx(0.875)
+
+
+def test_td_error_uses_the_next_states_strengths_and_traces_follow_the_choices():
+    agent = make(epsilon=0.0, gamma=0.5, learning_rate=0.1, trace_decay=0.8)
+    agent.q[:] = [[0.0, 0.0, 2.0], [4.0, 0.0, 0.0]]
+    agent.on_episode_start(np.array([0.0]), {})
+    agent.act(np.array([0.0]))  # ŵ = (1, 0): k = (pos, neg); Q(x, a) = 2
+    agent.observe(np.array([0.0]), None, 1.0, np.array([1.0]), False, False, {})
+    # V(x') = Σ ŵ_i(x') max_j q = 0·2 + 1·4 = 4 (x' = 1: only rule HI); δ = 1 + 0.5·4 - 2 = 1
+    e = np.zeros((2, 3))
+    e[0, 2] = 1.0
+    np.testing.assert_allclose(agent.e, e)
+    np.testing.assert_allclose(agent.q, [[0.0, 0.0, 2.1], [4.0, 0.0, 0.0]])
+    # second step from x = 1: rule HI picks neg (q 4); traces decay by γλ = 0.4, then + ŵ
+    agent.act(np.array([1.0]))
+    agent.observe(np.array([1.0]), None, 0.0, np.array([1.0]), True, False, {})
+    # terminated: δ = 0 - Q(x, a) = -4
+    e = 0.4 * e
+    e[1, 0] += 1.0
+    np.testing.assert_allclose(agent.e, e)
+    np.testing.assert_allclose(agent.q[1, 0], 4.0 - 0.1 * 4.0)
+    np.testing.assert_allclose(agent.q[0, 2], 2.1 - 0.1 * 4.0 * 0.4)
+
+
+def test_truncation_bootstraps_termination_does_not():
+    for terminated, expected in [(True, 0.1 * (1.0 - 0.0)), (False, 0.1 * (1.0 + 0.5 * 4.0))]:
+        agent = make(epsilon=0.0, gamma=0.5, learning_rate=0.1, trace_decay=0.0)
+        agent.q[1, 0] = 4.0
+        agent.q[0, 1] = 1e-9  # rule LO picks half
+        agent.act(np.array([0.0]))
+        agent.observe(np.array([0.0]), None, 1.0, np.array([1.0]), terminated, not terminated, {})
+        assert agent.q[0, 1] - 1e-9 == pytest.approx(expected)
+
+
+def test_one_engine_call_a_step():
+    agent = make()
+    calls = []
+    original = agent.fis.strengths
+    agent.fis.strengths = lambda X: calls.append(1) or original(X)
+    obs = np.array([0.3])
+    agent.on_episode_start(obs, {})
+    for t in range(5):
+        agent.act(obs)
+        nxt = np.array([0.3 + 0.1 * (t + 1)])
+        agent.observe(obs, None, 0.0, nxt, False, False, {})
+        obs = nxt
+    assert len(calls) == 6  # the first state, then one next state a step
+
+
+def test_discrete_actions_are_the_strength_weighted_vote():
+    rb = load_rulebase("two.yaml", text=TWO_RULES)
+    agent = FQL(rb, spaces.Box(0.0, 1.0, (1,)), spaces.Discrete(3), config=FQLConfig(epsilon=0.0))
+    agent.q[:] = [[0.0, 0.0, 1.0], [1.0, 0.0, 0.0]]
+    assert agent.predict(np.array([0.3])) == 2  # LO (0.7) votes 2, HI (0.3) votes 0
+    assert agent.predict(np.array([0.8])) == 0
+    with pytest.raises(ValueError, match="Discrete"):
+        FQL(rb, spaces.Box(0.0, 1.0, (1,)), spaces.Discrete(2))
+
+
+def test_learned_rulebase_holds_the_greedy_candidates():
+    agent = make()
+    agent.q[:] = [[0.0, 1.0, 0.0], [0.0, 0.0, 0.0]]
+    learned = agent.rulebase()
+    assert [r.consequents[0].term for r in learned.rules] == ["half", "pos"]  # ties keep written
+    fis = learned.compile()
+    assert fis(np.array([[0.0]]))[0, 0] == pytest.approx(agent.predict(np.array([0.0]))[0])
+
+
+def test_save_and_load_round_trip(tmp_path):
+    agent = make()
+    agent.q[:] = np.arange(6.0).reshape(2, 3)
+    agent.explorer.level = 0.03
+    path = agent.save(tmp_path / "fql.zip")
+    loaded = FQL.load(path)
+    np.testing.assert_array_equal(loaded.q, agent.q)
+    assert loaded.explorer.level == 0.03
