@@ -7,16 +7,18 @@
 # and values the choice as sum_k mu_k theta_k; TD(lambda) learns theta1..theta4 (they start at 0).
 # The team-motion policy learned alongside it is sensor_motion.yaml.
 #
-# Ranges and label parameters are ours: six targets of value at most 1 (x1 in [0, 6]) and two
-# other vehicles (x2 in [0, 2]).
+# Ranges and label parameters are ours, fitted to envs/sensor_allocation_v0 (arena of side 2, six
+# targets of value V ~ U(0.5, 1.5), 60 degree camera): x1 stays below 3 in practice (95 % below
+# 2.4; larger values are clipped to 3, fully LARGE); x2 sums two other vehicles' 1 / (1 + d^2), so
+# it lies in [0, 2]. LARGE rises linearly over the range, SMALL = 1 - LARGE.
 name: sensor-allocation
 description: value of aligning the sensor with a candidate target, from x1 and x2 (4 rules)
 inputs:
   x1:
-    range: [0, 6]               # ours
+    range: [0, 3]               # ours
     terms:
-      SMALL: lshoulder 0 6
-      LARGE: rshoulder 0 6
+      SMALL: lshoulder 0 3
+      LARGE: rshoulder 0 3
   x2:
     range: [0, 2]               # ours
     terms:

@@ -7,16 +7,18 @@
 #   y2 = vehicle potential there (sum over the other vehicles of 1 / (1 + d^2))
 # and values moving there as sum_k mu_k theta_k; TD(lambda) learns theta1..theta4 (start 0).
 #
-# Ranges and label parameters are ours: y1 in [0, 6] (six targets of value at most 1), y2 in
-# [0, 2] (two other vehicles).
+# Ranges and label parameters are ours, fitted to envs/sensor_allocation_v0 (arena of side 2, six
+# targets of value V ~ U(0.5, 1.5)): the target potential y1 of a location stays below 4 in
+# practice (larger values are clipped to 4, fully LARGE); y2 sums two other vehicles'
+# 1 / (1 + d^2), so it lies in [0, 2]. LARGE rises linearly over the range, SMALL = 1 - LARGE.
 name: sensor-motion
 description: value of moving to a candidate location, from target and vehicle potentials (4 rules)
 inputs:
   y1:
-    range: [0, 6]               # ours
+    range: [0, 4]               # ours
     terms:
-      SMALL: lshoulder 0 6
-      LARGE: rshoulder 0 6
+      SMALL: lshoulder 0 4
+      LARGE: rshoulder 0 4
   y2:
     range: [0, 2]               # ours
     terms:

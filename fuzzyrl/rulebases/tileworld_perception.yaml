@@ -6,21 +6,24 @@
 # of value 1). Rule k: IF demand potential is ... and agent potential is ... THEN the Q-value of
 # moving to L_i is q_k; Q^i = sum_k mu_k q_k. Fuzzy Q-learning learns q1..q4 (they start at 0).
 #
-# Ranges and label parameters are ours: demand potential in [0, 10], agent potential in [0, 4]
-# (four other agents at most on the cell).
+# Ranges and label parameters are ours, fitted to envs/tileworld_v0 (source values V ~ U(0.5, 1),
+# 10 sources on 20 x 20 cells): the demand potential of a cell is below 0.35 95 % of the time and
+# rarely above 1 (a fresh source on the cell itself), so its range is [0, 1] (larger values are
+# clipped to 1, fully LARGE); the agent potential is 1 for another agent on the cell, 0.5 next to
+# it (1/(1+d^2)), so its range is [0, 1] too. LARGE rises linearly over the range, SMALL = 1 - LARGE.
 name: tileworld-perception
 description: Tileworld agent, Q of moving to a cell from its demand and agent potentials (4 rules)
 inputs:
   demand_potential:
-    range: [0, 10]              # ours
+    range: [0, 1]               # ours
     terms:
-      SMALL: lshoulder 0 10
-      LARGE: rshoulder 0 10
+      SMALL: lshoulder 0 1
+      LARGE: rshoulder 0 1
   agent_potential:
-    range: [0, 4]               # ours
+    range: [0, 1]               # ours
     terms:
-      SMALL: lshoulder 0 4
-      LARGE: rshoulder 0 4
+      SMALL: lshoulder 0 1
+      LARGE: rshoulder 0 1
 outputs:
   q:
     range: [-100, 100]          # ours: bounds of the learned Q-values
@@ -32,7 +35,7 @@ outputs:
       q4: constant 0
 operators:
   conjunction: product
-  defuzzifier: wsum             # Q = sum_k mu_k q_k (not normalised, as in the paper)
+  defuzzifier: wsum             # Q = sum_k mu_k q_k (the strengths of the 4 rules sum to 1)
 rules:
   - if demand_potential is SMALL and agent_potential is SMALL then q is q1
   - if demand_potential is SMALL and agent_potential is LARGE then q is q2

@@ -1,0 +1,173 @@
+"""Co-evolutionary perception-based RL: sensor allocation and team motion of vehicles.
+
+Source: H. R. Berenji, D. Vengerov & J. Ametha, "Co-evolutionary perception-based reinforcement
+learning for sensor allocation in autonomous vehicles", FUZZ-IEEE 2003 (the tutorial, seed
+``001``); ``spec/algorithms.md`` §4c, ``spec/experiments.md`` (sensor allocation).
+
+Every vehicle k learns two policies *separately*, from a *common* reward (co-evolution):
+
+1. individual sensor allocation — which target j to align its camera with, from the perceived
+   ``x1 = Σ_n V_n / (1 + d_kn²)`` (targets it expects to track after aligning with j) and
+   ``x2 = Σ_m 1 / (1 + d_jm²)`` (other vehicles near j): rules "IF x1 is SMALL/LARGE and x2 is
+   SMALL/LARGE THEN θ¹..θ⁴" (``sensor_allocation.yaml``), scored on every candidate target;
+2. team motion — which of 9 directions to move in, from the target potential y1 and the vehicle
+   potential y2 where the direction leads (``sensor_motion.yaml``), scored on every direction.
+
+Each policy is a perception-based Q-function (:class:`fuzzyrl.agents.prl.PerceptionQ`, scored
+for all vehicles at once by :class:`fuzzyrl.agents.prl_team.TeamPolicy`)
+``Q(s, a, θ) = Σ_i θ^i w^i(s, a)`` (normalised rule applicability ``w``) learned by TD(λ)::
+
+    δ_t = r_t + γ max_a Q(s_{t+1}, a, θ) − Q(s_t, a_t, θ)
+    θ^i ← θ^i + α δ_t Σ_{τ≤t} (γλ)^{t−τ} w^i(s_τ, a_τ)
+
+with ε-greedy exploration while training and the greedy choice when testing. Both policies are
+updated every step from the same reward ``r_t`` — by default the vehicle's own published reward
+``r_kj`` (ours; ``team_reward=True``: the team's total). Neither sees the other's choice: each
+treats the other as part of its environment, which changes while it learns; the paper's
+explanation of its results (performance falls with larger λ, "decreased importance of past
+actions due to co-evolution with the second policy") rests on that.
+
+Multi-agent choice (ours): the vehicles are homogeneous and share one θ a policy (parameter
+sharing: the vehicles' TD steps applied in turn, one trace a vehicle;
+:class:`~fuzzyrl.agents.prl_team.TeamPolicy`); ``parameter_sharing=False`` gives every vehicle its
+own pair of θ.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from fuzzyrl.agents.base import AgentConfig
+from fuzzyrl.agents.exploration import greedy
+from fuzzyrl.agents.prl import PRLConfig
+from fuzzyrl.agents.prl_team import TeamPolicy
+from fuzzyrl.fuzzy.model import RuleBase
+
+Array = np.ndarray
+Observations = dict[str, Any]
+
+__all__ = ["POLICIES", "CoevolutionaryPRLConfig", "CoevolutionaryPRLTeam"]
+
+#: the two policies: name → (shipped rulebase, observation key of the candidates' features).
+POLICIES: dict[str, tuple[str, str]] = {
+    "sensor": ("sensor_allocation", "x"),
+    "motion": ("sensor_motion", "y"),
+}
+
+
+@dataclass
+class CoevolutionaryPRLConfig(PRLConfig, AgentConfig):
+    """Hyper-parameters (the paper publishes λ ∈ {0, 0.5, 0.9} only; the rest are ours).
+
+    Exploration: ε-greedy with ε = 0.1 while training (ours, :class:`PRLConfig`'s default).
+    """
+
+    #: discount factor γ (ours).
+    gamma: float = 0.9
+    #: learning rate α (ours).
+    learning_rate: float = 0.05
+    #: TD trace decay λ (the paper: 0, 0.5, 0.9).
+    trace_decay: float = 0.0
+    #: both policies learn from the team's total reward instead of the vehicle's own (ours).
+    team_reward: bool = False
+    #: one learner a policy shared by the vehicles (ours) or one an agent.
+    parameter_sharing: bool = True
+
+
+class CoevolutionaryPRLTeam:
+    """The vehicles of ``envs.sensor_allocation_v0`` (a :class:`~fuzzyrl.train.parallel_loop.Team`).
+
+    Parameters
+    ----------
+    agents
+        The env's ``possible_agents``.
+    rulebases
+        ``{"sensor": ..., "motion": ...}``; the inputs of each are, in order, the columns of the
+        observation's ``x`` (per candidate target) or ``y`` (per direction). Default: the shipped
+        ``sensor_allocation.yaml`` and ``sensor_motion.yaml``.
+    seed
+        Seeds the team's generator.
+    config
+        :class:`CoevolutionaryPRLConfig`.
+    """
+
+    def __init__(
+        self,
+        agents: list[str],
+        rulebases: dict[str, RuleBase] | None = None,
+        seed: int = 0,
+        config: CoevolutionaryPRLConfig | None = None,
+    ) -> None:
+        from fuzzyrl import load_rulebase, rulebase_path
+
+        self.config = config or CoevolutionaryPRLConfig()
+        self.agents = list(agents)
+        self.rng = np.random.default_rng(seed)
+        given = rulebases or {}
+        self.policies = {
+            policy: TeamPolicy(
+                given.get(policy) or load_rulebase(rulebase_path(shipped)),
+                len(self.agents),
+                self.config.parameter_sharing,
+                self.config,
+                self.rng,
+            )
+            for policy, (shipped, _) in POLICIES.items()
+        }
+        self.explorer = self.config.explorer()
+
+    def features(self, observations: Observations, policy: str) -> Array:
+        """The candidates' features of ``policy`` for every vehicle, ``[N, C, 2]``."""
+        key = POLICIES[policy][1]
+        return np.stack([np.asarray(observations[a][key], dtype=float) for a in self.agents])
+
+    def values(self, observations: Observations, policy: str) -> Array:
+        """``Q`` of every candidate of ``policy`` for every vehicle, ``[N, C]``."""
+        learner = self.policies[policy]
+        return learner.values(learner.features(self.features(observations, policy)))
+
+    def _choose(self, observations: Observations, explore: bool) -> dict[str, Array]:
+        select = self.explorer.select if explore else greedy
+        chosen = np.stack([select(self.values(observations, p), self.rng) for p in POLICIES])
+        return {agent: chosen[:, i].astype(np.int64) for i, agent in enumerate(self.agents)}
+
+    # -- the Team protocol ------------------------------------------------------------------------
+    def on_episode_start(self, observations: Observations) -> None:
+        """Clear the eligibility traces."""
+        for policy in self.policies.values():
+            policy.start_episode()
+
+    def act(self, observations: Observations) -> dict[str, Array]:
+        """(target, direction) of every vehicle, each chosen ε-greedily by its own policy."""
+        return self._choose(observations, explore=True)
+
+    def predict(self, observations: Observations) -> dict[str, Array]:
+        """The greedy (target, direction) of every vehicle (random tie-break)."""
+        return self._choose(observations, explore=False)
+
+    def observe(
+        self,
+        observations: Observations,
+        actions: dict[str, Array],
+        rewards: dict[str, float],
+        next_observations: Observations,
+        terminations: dict[str, bool],
+        truncations: dict[str, bool],
+    ) -> None:
+        """One TD(λ) step of both policies of every vehicle, from the common reward."""
+        own = np.array([rewards[a] for a in self.agents])
+        reward = np.full_like(own, own.sum()) if self.config.team_reward else own
+        terminated = np.array([terminations[a] for a in self.agents])
+        chosen = np.stack([np.asarray(actions[a], dtype=np.intp) for a in self.agents])
+        rows = np.arange(len(self.agents))
+        for p, (name, learner) in enumerate(self.policies.items()):
+            F = learner.features(self.features(observations, name))
+            next_F = learner.features(self.features(next_observations, name))
+            learner.learn(F[rows, chosen[:, p]], reward, next_F, terminated)
+
+    def rulebases(self) -> dict[str, list[RuleBase]]:
+        """The learned rulebases of each policy (one when shared, else one a vehicle)."""
+        return {name: policy.rulebases() for name, policy in self.policies.items()}

@@ -1,0 +1,199 @@
+"""MAC-FRL: coordination of perception-based fuzzy Q-learning agents in the tileworld.
+
+Source: D. Vengerov, H. R. Berenji & A. Vengerov, "Adaptive coordination among fuzzy
+reinforcement learning agents performing distributed dynamic load balancing", FUZZ-IEEE 2002
+(the tutorial, seed ``001``: "Adaptive Coordination Among Fuzzy Reinforcement Learning Agents");
+``spec/algorithms.md`` §4c, ``spec/experiments.md`` (tileworld).
+
+Each agent evaluates the 8 cells ``L_i`` adjacent to its own (the paper's "agents evaluate 8
+adjacent locations"; ``allow_stay`` adds its own cell, ours) from their perceived features and
+moves to the best one. With the perception rules k ("IF demand potential at L_i is LARGE and
+agent potential at L_i is SMALL THEN the Q-value of moving to L_i is q_k") of strengths
+``μ_k(L_i)``, normalised over the rules (``w_k = μ_k / Σ_k' μ_k'``, the normalised applicability
+of the tutorial's perception-based Q-learning),
+
+* ``Q(s, L_i) = Σ_k w_k(L_i) q_k`` (:class:`fuzzyrl.agents.prl.PerceptionQ`, all agents' candidates
+  scored in one engine call by :class:`fuzzyrl.agents.prl_team.TeamPolicy`);
+* fuzzy Q-learning: ``δ_t = r_t + γ max_i Q(s_{t+1}, L_i) − Q(s_t, L_{a_t})`` and
+  ``q_k ← q_k + α δ_t e_k`` with the trace ``e ← γλ e + w(s_t, L_{a_t})`` (λ = 0 by default:
+  the one-step Q-learning of the paper, ``q_k ← q_k + α δ_t w_k(s_t, a_t)``);
+* ε-greedy exploration while training, the greedy move (random tie-break) when testing.
+
+Three kinds of agent (:attr:`MACFRLConfig.kind`):
+
+* ``coordinating`` — rules on the demand and the agent potential (``tileworld_perception.yaml``,
+  4 rules);
+* ``independent`` — rules on the demand potential only (``tileworld_independent.yaml``, 2 rules);
+  they do not perceive the team;
+* ``random`` — a uniformly random candidate move every step; nothing is learned.
+
+Multi-agent choice (ours): the agents of a team are homogeneous and share one learner (parameter
+sharing, :attr:`MACFRLConfig.parameter_sharing`): one vector ``q`` updated by the TD steps of all
+agents in turn (each agent keeps its own trace), so the team learns from 5 transitions a step.
+With ``parameter_sharing=False`` every agent learns its own ``q`` from its own transitions.
+
+Protocol of the paper: train for 1 000 steps, then test (greedy, no learning) for 100 steps, in
+the same world (``envs.tileworld_v0`` truncates after 1 100 steps); the score is the average
+reward per test step (see ``examples/prl_tileworld.py``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from fuzzyrl.agents.base import AgentConfig
+from fuzzyrl.agents.exploration import greedy
+from fuzzyrl.agents.prl import PRLConfig
+from fuzzyrl.agents.prl_team import TeamPolicy
+from fuzzyrl.fuzzy.model import RuleBase
+
+Array = np.ndarray
+Observations = dict[str, Any]
+
+__all__ = ["KINDS", "MACFRLConfig", "MACFRLTeam", "default_rulebase"]
+
+#: the agent kinds of the paper.
+KINDS = ("coordinating", "independent", "random")
+
+_RULEBASES = {
+    "coordinating": "tileworld_perception",
+    "independent": "tileworld_independent",
+    "random": "tileworld_perception",
+}
+
+
+@dataclass
+class MACFRLConfig(PRLConfig, AgentConfig):
+    """Hyper-parameters of a MAC-FRL team (the paper publishes none of the learning constants).
+
+    Exploration: ε-greedy with ε = 0.1 while training (ours, :class:`PRLConfig`'s default).
+    """
+
+    #: discount factor γ (ours).
+    gamma: float = 0.5
+    #: learning rate α (ours).
+    learning_rate: float = 0.1
+    #: trace decay λ (0: the one-step fuzzy Q-learning of the paper).
+    trace_decay: float = 0.0
+    #: ``"coordinating"``, ``"independent"`` or ``"random"`` (the paper's three agents).
+    kind: str = "coordinating"
+    #: one learner shared by the team (ours) or one learner an agent.
+    parameter_sharing: bool = True
+    #: also evaluate staying in place (ours; the paper evaluates the 8 adjacent cells).
+    allow_stay: bool = False
+
+
+def default_rulebase(kind: str) -> RuleBase:
+    """The shipped perception rulebase of an agent ``kind``."""
+    from fuzzyrl import load_rulebase, rulebase_path
+
+    if kind not in KINDS:
+        raise ValueError(f"unknown tileworld agent kind '{kind}': one of {', '.join(KINDS)}")
+    return load_rulebase(rulebase_path(_RULEBASES[kind]))
+
+
+class MACFRLTeam:
+    """The agents of one tileworld team (a :class:`fuzzyrl.train.parallel_loop.Team`).
+
+    Parameters
+    ----------
+    agents
+        The env's ``possible_agents``.
+    rulebase
+        The perception rulebase; its input names are keys of the observation (per-move arrays of
+        ``envs.tileworld_v0``: ``demand_potential``, ``agent_potential``). Default: the shipped
+        rulebase of ``config.kind``.
+    seed
+        Seeds the team's generator (exploration, tie-breaks, random moves).
+    config
+        :class:`MACFRLConfig`.
+    """
+
+    def __init__(
+        self,
+        agents: list[str],
+        rulebase: RuleBase | None = None,
+        seed: int = 0,
+        config: MACFRLConfig | None = None,
+    ) -> None:
+        self.config = config or MACFRLConfig()
+        if self.config.kind not in KINDS:
+            raise ValueError(f"unknown kind '{self.config.kind}': one of {', '.join(KINDS)}")
+        self.agents = list(agents)
+        self.rng = np.random.default_rng(seed)
+        rulebase = rulebase or default_rulebase(self.config.kind)
+        self.inputs = rulebase.input_names
+        self.moves = np.arange(0 if self.config.allow_stay else 1, 9)
+        self.policy = TeamPolicy(
+            rulebase, len(self.agents), self.config.parameter_sharing, self.config, self.rng
+        )
+        self.explorer = self.config.explorer()
+
+    @property
+    def learns(self) -> bool:
+        """False for random agents."""
+        return self.config.kind != "random"
+
+    def features(self, observations: Observations) -> Array:
+        """The rulebase's inputs at every candidate move of every agent, ``[N, C, n_inputs]``."""
+        return np.stack(
+            [
+                np.stack([observations[a][name][self.moves] for name in self.inputs], axis=-1)
+                for a in self.agents
+            ]
+        )
+
+    def values(self, observations: Observations) -> Array:
+        """``Q(s, L)`` of every candidate move of every agent, ``[N, C]``."""
+        return self.policy.values(self.policy.features(self.features(observations)))
+
+    def _actions(self, choices: Array) -> dict[str, int]:
+        return {a: int(self.moves[c]) for a, c in zip(self.agents, choices, strict=True)}
+
+    def _random(self) -> dict[str, int]:
+        return self._actions(self.rng.integers(len(self.moves), size=len(self.agents)))
+
+    # -- the Team protocol ------------------------------------------------------------------------
+    def on_episode_start(self, observations: Observations) -> None:
+        """Clear the eligibility traces."""
+        self.policy.start_episode()
+
+    def act(self, observations: Observations) -> dict[str, int]:
+        """ε-greedy (or Boltzmann) moves; uniformly random ones for random agents."""
+        if not self.learns:
+            return self._random()
+        return self._actions(self.explorer.select(self.values(observations), self.rng))
+
+    def predict(self, observations: Observations) -> dict[str, int]:
+        """Greedy moves (random tie-break); uniformly random ones for random agents."""
+        if not self.learns:
+            return self._random()
+        return self._actions(greedy(self.values(observations), self.rng))
+
+    def observe(
+        self,
+        observations: Observations,
+        actions: dict[str, int],
+        rewards: dict[str, float],
+        next_observations: Observations,
+        terminations: dict[str, bool],
+        truncations: dict[str, bool],
+    ) -> None:
+        """One fuzzy Q-learning step of every agent (in turn, on the shared q when shared)."""
+        if not self.learns:
+            return
+        F = self.policy.features(self.features(observations))
+        chosen = np.searchsorted(self.moves, [int(actions[a]) for a in self.agents])
+        self.policy.learn(
+            F[np.arange(len(self.agents)), chosen],
+            np.array([rewards[a] for a in self.agents]),
+            self.policy.features(self.features(next_observations)),
+            np.array([terminations[a] for a in self.agents]),
+        )
+
+    def rulebases(self) -> list[RuleBase]:
+        """The learned rulebase(s): one when shared, else one an agent."""
+        return self.policy.rulebases()
