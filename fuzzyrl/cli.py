@@ -109,6 +109,45 @@ def validate(args: argparse.Namespace) -> int:
     return status
 
 
+# -- sweep --------------------------------------------------------------------------------------
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {value}")
+    return value
+
+
+def _sweep_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", metavar="SWEEP.yaml", help="the sweep file")
+    parser.add_argument(
+        "--backend", choices=("local", "ray"), help="where trials run (default: the file's, local)"
+    )
+    parser.add_argument(
+        "--address",
+        metavar="ADDR",
+        help="join the running Ray cluster at ADDR (implies --backend ray; default: start a "
+        "local Ray instance)",
+    )
+    parser.add_argument(
+        "--workers",
+        type=_positive_int,
+        metavar="N",
+        help="trials run at a time (default: the file's, else the machine's cores)",
+    )
+
+
+@command(
+    "sweep",
+    "grid or random search over an experiment's hyper-parameters × seeds (resumable)",
+    _sweep_arguments,
+)
+def sweep(args: argparse.Namespace) -> int:
+    """Run the sweep's unfinished trials and print the summary; 1 if a trial failed."""
+    from fuzzyrl.train.sweep import sweep_command
+
+    return sweep_command(args.file, args.backend, args.address, args.workers)
+
+
 # -- the program --------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every registered subcommand."""

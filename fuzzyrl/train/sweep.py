@@ -50,7 +50,8 @@ import json
 import math
 import os
 import shutil
-from collections.abc import Callable, Iterator, Mapping, Sequence
+import sys
+from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field, replace
 from multiprocessing import get_context
@@ -62,7 +63,14 @@ from ruamel.yaml.comments import CommentedMap, CommentedSeq
 
 from fuzzyrl.errors import FuzzyRLError, Problem, RulebaseError, did_you_mean
 from fuzzyrl.fuzzy.model import Location
-from fuzzyrl.io.yaml_io import _is_number, _read_text, _Reader, _type_name
+from fuzzyrl.io.yaml_io import (
+    TOP_KEYS,
+    _is_number,
+    _parse_document,
+    _read_text,
+    _Reader,
+    _type_name,
+)
 from fuzzyrl.train.atomic import atomic_write
 from fuzzyrl.train.callbacks import write_csv
 
@@ -104,7 +112,7 @@ class Parameter:
     key: str
     kind: str
     values: tuple[Any, ...]
-    where: Location = field(default_factory=Location, compare=False)
+    where: Location = field(default_factory=Location, compare=False)  #: of the key
 
     def sample(self, rng: np.random.Generator) -> Any:
         """One value drawn from ``rng``."""
@@ -344,14 +352,19 @@ def run_sweep(
         raise ValueError(f"unknown backend {backend!r}" + did_you_mean(backend, BACKENDS))
     trials = sweep.trials()
     pending = [t for t in trials if read_result(t) is None]
-    n_workers = max(1, min(workers or sweep.workers or os.cpu_count() or 1, len(pending) or 1))
+    requested = workers or sweep.workers
+    n_workers = max(1, min(requested or os.cpu_count() or 1, len(pending) or 1))
+    if backend == "ray" and address is not None:
+        n_workers = requested  # a cluster's own resources bound it when not given
     log(
         f"sweep {sweep.source.name}: {len(trials)} trials, {len(trials) - len(pending)} already "
-        f"finished, {len(pending)} to run ({backend}, {n_workers} workers) -> {sweep.out}"
+        f"finished, {len(pending)} to run"
+        + (f" ({backend}, {n_workers or 'cluster'} workers)" if pending else "")
+        + f" -> {sweep.out}"
     )
     failed: dict[str, str] = {}
     if pending and backend == "local":
-        failed = run_local(pending, n_workers, log)
+        failed = run_local(pending, n_workers or 1, log)
     elif pending:
         from fuzzyrl.train.sweep_ray import run_ray
 
@@ -388,14 +401,14 @@ def aggregate(sweep: Sweep, trials: Sequence[Trial]) -> tuple[list[dict[str, Any
 def mean_ci95(values: Sequence[float]) -> tuple[float, float]:
     """Mean and half-width of the 95 % confidence interval of the mean (Student t, n − 1 degrees
     of freedom); the half-width is NaN for fewer than two values."""
-    from scipy import stats
+    from scipy.special import stdtrit  # Student t quantile (lighter than scipy.stats)
 
     x = np.asarray(values, dtype=np.float64)
     if x.size == 0:
         return math.nan, math.nan
     if x.size < 2:
         return float(x[0]), math.nan
-    half = stats.t.ppf(0.975, x.size - 1) * x.std(ddof=1) / math.sqrt(x.size)
+    half = stdtrit(x.size - 1, 0.975) * x.std(ddof=1) / math.sqrt(x.size)
     return float(x.mean()), float(half)
 
 
@@ -471,17 +484,32 @@ def _plot_curves(path: Path, groups: Mapping[str, list[tuple[Trial, dict[str, An
 
 
 # -- the sweep file -------------------------------------------------------------------------
-def _document(text: str, name: str) -> CommentedMap:
-    from fuzzyrl.io.yaml_io import _parse_document
+_RULEBASE_EXPECTED = f"a rulebase: a mapping with keys {', '.join(TOP_KEYS)}"
 
-    return _parse_document(text, name)
+
+def _as_sweep_file(message: str) -> str:
+    """A message of the rulebase reader, about the file as a whole, said of a sweep file."""
+    expected = f"a sweep file: a mapping with keys {', '.join(SWEEP_KEYS)}"
+    message = message.replace(_RULEBASE_EXPECTED, expected)
+    return message.replace("YAML rulebase", "YAML sweep file").replace("a rulebase", "a sweep file")
+
+
+def _document(path: str | os.PathLike[str], name: str) -> tuple[str, CommentedMap]:
+    """The text and round-trip document of a sweep file, read as the rulebase loader reads
+    (not UTF-8, not YAML, tags, aliases, not a mapping: located problems)."""
+    try:
+        text = _read_text(path, name)
+        return text, _parse_document(text, name)
+    except RulebaseError as err:
+        problems = [Problem(p.where, _as_sweep_file(p.message)) for p in err.problems]
+        raise RulebaseError(problems) from None
 
 
 class _SweepReader:
     """Reads a sweep document into a :class:`Sweep`, collecting located problems."""
 
-    def __init__(self, name: str, text: str):
-        self.reader = _Reader(name, text, _document(text, name))
+    def __init__(self, name: str):
+        self.reader = _Reader(name, *_document(name, name))
         self.doc = self.reader.doc
         self.base = Path(name).resolve().parent
 
@@ -546,7 +574,8 @@ class _SweepReader:
 
     def parameter(self, key: str, node: Any, search: str) -> Parameter | None:
         path = ("parameters", key)
-        where = self.reader.locate(path)
+        line, col = self.doc["parameters"].lc.key(key)
+        where = Location(self.reader.name, line + 1, col + 1)
         if isinstance(node, CommentedSeq):
             if not node:
                 self.fail(path, f"{key}: the list of values is empty")
@@ -585,9 +614,9 @@ class _SweepReader:
             return None
         return Parameter(key, kind, tuple(lo_hi), where)
 
-    def sweep(self) -> Sweep | None:
-        if not self.reader.mapping((), self.doc, "the sweep file", SWEEP_KEYS):
-            return None
+    def sweep(self) -> Sweep:
+        """The sweep as far as it could be read (its problems are in :attr:`problems`)."""
+        self.reader.mapping((), self.doc, "the sweep file", SWEEP_KEYS)
         search = self.choice("search", SEARCHES)
         samples = self.integer("samples", 1)
         search_seed = self.integer("search_seed", 0)
@@ -595,13 +624,14 @@ class _SweepReader:
             for key in ("samples", "search_seed"):
                 if key in self.doc:
                     self.fail((key,), f"{key} is for search: random")
-        elif samples is None and "samples" not in self.doc:
+        elif "samples" not in self.doc:
             self.fail(("search",), "search: random needs samples: (how many points to draw)")
         experiment = self.path("experiment", None)
         if experiment is not None and not experiment.is_file():
             self.fail(("experiment",), f"experiment file not found: {experiment}")
+            experiment = None
         stem = Path(self.reader.name).stem
-        sweep = Sweep(
+        return Sweep(
             source=Path(self.reader.name).resolve(),
             experiment=experiment or Path(),
             parameters=tuple(self.parameters(search)),
@@ -613,17 +643,29 @@ class _SweepReader:
             backend=self.choice("backend", BACKENDS),
             workers=self.integer("workers", 1),
         )
-        return None if self.problems else sweep
 
-
-def _checked_values(p: Parameter, node: Any) -> Iterator[tuple[Any, tuple[Any, ...]]]:
-    """The values to try the experiment loader on (a list's values, a distribution's bounds),
-    each with its path in the sweep file (``node``: the parameter's node there)."""
-    path: tuple[Any, ...] = ("parameters", p.key)
-    if isinstance(node, CommentedMap):
-        path = (*path, p.kind)
-    for i, value in enumerate(p.values):
-        yield value, (*path, i)
+    def check_parameters(self, sweep: Sweep) -> None:
+        """Report swept keys the experiment does not have, and values its loader refuses (each
+        value of a list, the bounds of a range: one at a time, located at the value)."""
+        keys = _experiment_keys()
+        for p in sweep.parameters:
+            path: tuple[Any, ...] = ("parameters", p.key)
+            head = p.key.split(".", 1)[0]
+            if head in RESERVED:
+                self.problems.append(Problem(p.where, f"'{head}' is set by the sweep, not swept"))
+                continue
+            if head not in keys:
+                message = f"unknown experiment key '{head}' in '{p.key}'" + did_you_mean(head, keys)
+                self.problems.append(Problem(p.where, message))
+                continue
+            if isinstance(self.doc["parameters"][p.key], CommentedMap):
+                path = (*path, p.kind)
+            for i, value in enumerate(p.values):
+                try:
+                    _load_experiment(sweep.experiment, {p.key: value})
+                except RulebaseError as err:
+                    for problem in err.problems:
+                        self.fail((*path, i), f"{p.key} = {value!r}: {problem.message}")
 
 
 def load_sweep(path: str | os.PathLike[str]) -> Sweep:
@@ -637,31 +679,55 @@ def load_sweep(path: str | os.PathLike[str]) -> Sweep:
     OSError
         If the file cannot be read.
     """
-    name = os.fspath(path)
-    reader = _SweepReader(name, _read_text(path, name))
+    reader = _SweepReader(os.fspath(path))
     sweep = reader.sweep()
-    if sweep is None:
-        raise RulebaseError(reader.problems)
-    base = _load_experiment(sweep.experiment, {})
-    keys = _experiment_keys()
-    for p in sweep.parameters:
-        head = p.key.split(".", 1)[0]
-        if head in RESERVED:
-            reader.fail(("parameters", p.key), f"'{head}' is set by the sweep, not swept")
-        elif head not in keys:
-            reader.fail(
-                ("parameters", p.key),
-                f"unknown experiment key '{head}' in '{p.key}'" + did_you_mean(head, keys),
-            )
+    problems = reader.problems
+    if sweep.experiment.is_file():
+        try:
+            base = _load_experiment(sweep.experiment, {})
+        except RulebaseError as err:
+            problems = [*problems, *err.problems]
         else:
-            for value, where in _checked_values(p, reader.doc["parameters"][p.key]):
-                try:
-                    _load_experiment(sweep.experiment, {p.key: value})
-                except RulebaseError as err:
-                    for problem in err.problems:
-                        reader.fail(where, f"{p.key} = {value!r}: {problem.message}")
-    if reader.problems:
-        raise RulebaseError(reader.problems)
-    if not sweep.seeds:
-        sweep = replace(sweep, seeds=tuple(int(s) for s in base.seeds))
+            reader.check_parameters(sweep)
+            if not sweep.seeds:
+                sweep = replace(sweep, seeds=tuple(int(s) for s in base.seeds))
+    if problems:
+        raise RulebaseError(
+            sorted(
+                problems,
+                key=lambda p: (p.where.file != reader.reader.name, p.where.line, p.where.column),
+            )
+        )
     return sweep
+
+
+def sweep_command(
+    path: str,
+    backend: str | None = None,
+    address: str | None = None,
+    workers: int | None = None,
+    log: Log = print,
+) -> int:
+    """``fuzzyrl sweep``: load, run, print the summary table.
+
+    Returns the exit status: 0 when every trial has finished, 1 when some failed (rerunning
+    retries them), 2 for a backend that cannot run here. A bad sweep file raises
+    :class:`~fuzzyrl.errors.RulebaseError` (the CLI prints it and exits 2).
+    """
+    if address is not None:
+        if backend == "local":
+            print("fuzzyrl sweep: --address is for the ray backend", file=sys.stderr)
+            return 2
+        backend = "ray"
+    sweep = load_sweep(path)
+    try:
+        outcome = run_sweep(sweep, backend, workers, address, log)
+    except BackendError as err:
+        print(f"fuzzyrl sweep: {err}", file=sys.stderr)
+        return 2
+    log(outcome.table)
+    log(f"written: {sweep.out / 'trials.csv'}, summary.csv, learning_curves.png")
+    if outcome.failed:
+        log(f"{len(outcome.failed)} of {len(outcome.trials)} trials failed; rerun to retry them")
+        return 1
+    return 0

@@ -56,7 +56,7 @@ def _import_ray() -> Any:
 
 def run_ray(
     trials: Sequence[Trial],
-    workers: int,
+    workers: int | None,
     address: str | None,
     out: Path,
     log: Callable[[str], None],
@@ -68,7 +68,8 @@ def run_ray(
     trials
         The unfinished trials.
     workers
-        Trials run at the same time (and the CPUs of a local instance).
+        Trials run at the same time (and the CPUs of a local instance); None with an
+        ``address``: as many as the cluster has CPUs for.
     address
         A running cluster to join (``ray.init(address=...)``); None starts a local instance.
     out
