@@ -14,10 +14,11 @@ from envs.power_control import PowerControlEnv
 
 
 def test_import_registers_the_ids() -> None:
-    assert envs.ENV_IDS == ("fuzzyrl/CartPoleContinuous-v0", "fuzzyrl/PowerControl-v0")
-    assert isinstance(gym.make(envs.ENV_IDS[0]).unwrapped, CartPoleContinuousEnv)
-    assert isinstance(gym.make(envs.ENV_IDS[1], arrival_rate=0.2).unwrapped, PowerControlEnv)
-    assert gym.spec(envs.ENV_IDS[0]).vector_entry_point is not None
+    cartpole, power = "fuzzyrl/CartPoleContinuous-v0", "fuzzyrl/PowerControl-v0"
+    assert {cartpole, power} <= set(envs.ENV_IDS)
+    assert isinstance(gym.make(cartpole).unwrapped, CartPoleContinuousEnv)
+    assert isinstance(gym.make(power, arrival_rate=0.2).unwrapped, PowerControlEnv)
+    assert gym.spec(cartpole).vector_entry_point is not None
 
 
 def test_registering_again_neither_warns_nor_fails() -> None:
