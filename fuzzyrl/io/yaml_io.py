@@ -118,7 +118,11 @@ def format_term(term: Term) -> str:
 
 
 def format_rule(rule: Rule) -> str:
-    """A rule as its file string (its own ``text`` when that still says the same)."""
+    """A rule as its file string (its own ``text`` when that still says the same).
+
+    A rule of one antecedent is written without a connective, so it reads back with the default
+    connective ``"and"`` whatever its ``connective`` was (the meaning is the same).
+    """
     if rule.text:
         try:
             if parse_rule_spans(rule.text).rule == rule:

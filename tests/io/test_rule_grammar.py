@@ -3,9 +3,18 @@
 from __future__ import annotations
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from fuzzyrl.fuzzy.model import Antecedent, Consequent, Rule
-from fuzzyrl.io.rule_grammar import RuleSyntaxError, parse_rule, parse_rule_spans, tokenize
+from fuzzyrl.io.rule_grammar import (
+    KEYWORDS,
+    RuleSyntaxError,
+    parse_rule,
+    parse_rule_spans,
+    tokenize,
+)
+from fuzzyrl.io.yaml_io import format_rule
 
 
 def test_simple_rule() -> None:
@@ -90,3 +99,40 @@ def test_tokenize_ends_with_end_token() -> None:
     toks = tokenize("if x is 0.5")
     assert [t.kind for t in toks] == ["name", "name", "name", "number", "end"]
     assert toks[-1].offset == len("if x is 0.5")
+
+
+_NAMES = st.from_regex(r"[A-Za-z_][A-Za-z0-9_]{0,6}", fullmatch=True).filter(
+    lambda s: s not in KEYWORDS
+)
+_HEDGES = st.tuples(st.booleans(), st.lists(st.sampled_from(["very", "somewhat"]), max_size=3)).map(
+    lambda t: ("not",) * t[0] + tuple(t[1])
+)
+
+
+@st.composite
+def _rules(draw: st.DrawFn) -> Rule:
+    ants = draw(st.lists(st.builds(Antecedent, _NAMES, _NAMES, _HEDGES), min_size=1, max_size=4))
+    cons = draw(st.lists(st.builds(Consequent, _NAMES, _NAMES), min_size=1, max_size=3))
+    weight = draw(st.one_of(st.just(1.0), st.floats(0, 1)))
+    # one antecedent has no connective: it reads back as the default, "and"
+    connective = draw(st.sampled_from(["and", "or"])) if len(ants) > 1 else "and"
+    return Rule(tuple(ants), tuple(cons), connective, weight)
+
+
+@settings(max_examples=200, deadline=None)
+@given(_rules())
+def test_written_rules_parse_back(rule: Rule) -> None:
+    text = format_rule(rule)
+    assert parse_rule(text) == rule
+    assert parse_rule(text).text == text
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.text(max_size=80))
+def test_any_text_parses_or_fails_cleanly(text: str) -> None:
+    try:
+        rule = parse_rule(text)
+    except RuleSyntaxError as err:
+        assert 0 <= err.offset <= len(text)
+    else:
+        assert rule.antecedents and rule.consequents
