@@ -229,6 +229,11 @@ def _char_position(
     return line, col
 
 
+def _lines(text: str) -> list[str]:
+    """The lines of ``text`` as YAML counts them (``\n``, ``\r\n`` or ``\r`` end a line)."""
+    return re.split(r"\r\n|\r|\n", text)
+
+
 def _first_content_line(lines: list[str]) -> int:
     """1-based number of the first line that is neither blank nor a comment (1 if none)."""
     for i, text in enumerate(lines):
@@ -247,7 +252,7 @@ class _Reader:
 
     def __init__(self, name: str, text: str, doc: CommentedMap):
         self.name = name
-        self.lines = text.splitlines()
+        self.lines = _lines(text)
         self.doc = doc
         self.problems: list[Problem] = []
         self.broken: list[Path] = []
@@ -477,7 +482,7 @@ def _parse_document(text: str, name: str) -> CommentedMap:
             Problem(Location(name, 1, 1), "not a rulebase: nested too deeply")
         ) from None
     expected = f"a rulebase: a mapping with keys {', '.join(TOP_KEYS)}"
-    where = Location(name, _first_content_line(text.splitlines()), 1)
+    where = Location(name, _first_content_line(_lines(text)), 1)
     if doc is None:
         raise RulebaseError(Problem(where, f"empty file: expected {expected}"))
     if not isinstance(doc, CommentedMap):

@@ -424,3 +424,10 @@ def test_schema_lists_what_the_model_knows() -> None:
     assert tuple(ops["defuzzifier"]["enum"]) == model.DEFUZZIFIERS
     pattern = schema["$defs"]["output_term"]["pattern"]
     assert all(shape in pattern for shape in model.SHAPE_ARITY)
+
+
+def test_windows_line_ends_keep_locations() -> None:
+    text = COMMENTED.replace("brake is soft", "brake is sofft").replace("\n", "\r\n")
+    assert _errors(text) == [
+        "demo.yaml:23:36: unknown term 'sofft' of 'brake' — did you mean 'soft'?"
+    ]
