@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from fuzzyrl.agents.acfrl import ACFRL
 from fuzzyrl.agents.base import Agent, AgentConfig, ConfigError
+from fuzzyrl.agents.fql import FQL
 from fuzzyrl.agents.garic import GARIC, GARICConfig
 
 #: registry name → agent class.
@@ -35,6 +36,7 @@ def agent_class(name: str) -> type[Agent]:
 
 register_agent(GARIC)
 register_agent(ACFRL)
+register_agent(FQL)
 
 __all__ = [
     "AGENTS",

@@ -115,48 +115,53 @@ class FQL(Agent):
         self.q = np.full((R, J), float(self.config.q_init))
         self.e = np.zeros((R, J))
         self.explorer = self.config.explorer()
-        self._cache: tuple[Array, Array] | None = None  # (inputs, ŵ) of the last next state
-        self._step: tuple[Array, Array, float] | None = None  # (ŵ, k, Q(x, a)) of the last act
+        self._cache: tuple[Array, Array, Array] | None = None  # (x, firing rules, ŵ)
+        self._step: tuple[Array, Array, Array, float] | None = None  # (rules, ŵ, k, Q) of act
 
     # -- fuzzy side ------------------------------------------------------------------------------
-    def normalised_strengths(self, obs: Any) -> Array:
-        """ŵ(x) [R] (all zero if no rule fires), reusing the last next state's strengths."""
-        x = self.inputs(obs)
-        if self._cache is not None and np.array_equal(self._cache[0], x):
-            return self._cache[1]
-        w = self.fis.strengths(x)
-        total = w.sum()
-        phi = w / total if total > 0.0 else np.zeros_like(w)
-        self._cache = (x, phi)
-        return phi
+    def firing(self, obs: Any) -> tuple[Array, Array]:
+        """The rules that fire in ``x`` and their ŵ (both empty if none fires).
 
-    def _action(self, phi: Array, k: Array) -> Any:
-        """The global action of rule choices ``k`` at strengths ``ŵ``."""
-        if not phi.any():
+        The rules with ŵ = 0 play no part in a step (they add nothing to the action, to Q, V or
+        the traces), so only the firing ones choose candidates. The last next state's result is
+        reused when the loop acts in it.
+        """
+        x = self.inputs(obs)
+        c = self._cache
+        if c is not None and (c[0] == x).all():
+            return c[1], c[2]
+        w = self.fis.strengths(x)
+        idx = np.flatnonzero(w)
+        phi = w[idx] / w[idx].sum()
+        self._cache = (x, idx, phi)
+        return idx, phi
+
+    def _action(self, idx: Array, phi: Array, k: Array) -> Any:
+        """The global action of the firing rules ``idx`` choosing candidates ``k``."""
+        if not len(idx):
             if self.discrete:
                 return int(self.action_space.start + self.rng.integers(self.action_space.n))
             return np.full(self.action_space.shape, self._default, dtype=self.action_space.dtype)
         if self.discrete:
             votes = np.bincount(k, weights=phi, minlength=len(self.candidates))
             return int(self.action_space.start + np.argmax(votes))
-        a = float(phi @ self.candidates[k])
-        a = np.clip(a, self.action_space.low, self.action_space.high)
+        a = np.clip(phi @ self.candidates[k], self.action_space.low, self.action_space.high)
         return np.asarray(a, dtype=self.action_space.dtype).reshape(self.action_space.shape)
 
-    def state_value(self, phi: Array) -> float:
-        """``V(x) = Σ_i ŵ_i(x) max_j q[i, j]``."""
-        return float(phi @ self.q.max(axis=1))
+    def state_value(self, idx: Array, phi: Array) -> float:
+        """``V(x) = Σ_i ŵ_i(x) max_j q[i, j]`` over the firing rules ``idx``."""
+        return float(phi @ self.q[idx].max(axis=1))
 
     # -- hooks -----------------------------------------------------------------------------------
     def on_episode_start(self, obs: Any, info: dict[str, Any]) -> None:
         self.e[:] = 0.0
 
     def act(self, obs: Any) -> Any:
-        phi = self.normalised_strengths(obs)
-        k = self.explorer.select(self.q, self.rng)
-        q_sa = float(phi @ self.q[np.arange(len(k)), k])
-        self._step = (phi, k, q_sa)
-        return self._action(phi, k)
+        idx, phi = self.firing(obs)
+        k = self.explorer.select(self.q[idx], self.rng)
+        q_sa = float(phi @ self.q[idx, k])
+        self._step = (idx, phi, k, q_sa)
+        return self._action(idx, phi, k)
 
     def observe(
         self,
@@ -168,23 +173,24 @@ class FQL(Agent):
         truncated: bool,
         info: dict[str, Any],
     ) -> None:
-        phi, k, q_sa = self._step
-        phi_next = self.normalised_strengths(next_obs)
-        if not phi.any():
+        idx, phi, k, q_sa = self._step
+        idx_next, phi_next = self.firing(next_obs)
+        if not len(idx):
             return
-        v_next = 0.0 if terminated else self.state_value(phi_next)
+        v_next = 0.0 if terminated else self.state_value(idx_next, phi_next)
         delta = float(reward) + self.config.gamma * v_next - q_sa
         self.e *= self.config.gamma * self.config.trace_decay
-        self.e[np.arange(len(k)), k] += phi
+        self.e[idx, k] += phi
         self.q += self.config.learning_rate * delta * self.e
 
     def on_episode_end(self, terminated: bool, truncated: bool, info: dict[str, Any]) -> None:
         self.explorer.end_episode()
 
     def predict(self, obs: Any, deterministic: bool = True) -> Any:
-        phi = self.normalised_strengths(obs)
-        k = np.argmax(self.q, axis=1) if deterministic else self.explorer.select(self.q, self.rng)
-        return self._action(phi, k)
+        idx, phi = self.firing(obs)
+        q = self.q[idx]
+        k = np.argmax(q, axis=1) if deterministic else self.explorer.select(q, self.rng)
+        return self._action(idx, phi, k)
 
     # -- results and persistence -----------------------------------------------------------------
     def greedy_choices(self) -> Array:

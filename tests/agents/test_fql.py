@@ -39,8 +39,9 @@ def test_the_action_is_the_strength_weighted_sum_of_the_chosen_candidates():
     agent.q[:] = [[0.0, 0.0, 5.0], [0.0, 3.0, 0.0]]  # rule LO picks pos, rule HI picks half
     a = agent.act(np.array([0.25]))  # ŵ = (0.75, 0.25)
     assert a[0] == pytest.approx(0.75 * 1.0 + 0.25 * 0.5)  # not the most active rule's 1.0
-    phi, k, q_sa = agent._step
-    assert k.tolist() == [2, 1] and q_sa == pytest.approx(0.75 * 5 + 0.25 * 3)
+    idx, phi, k, q_sa = agent._step
+    assert idx.tolist() == [0, 1] and k.tolist() == [2, 1]
+    assert q_sa == pytest.approx(0.75 * 5 + 0.25 * 3)
     assert agent.predict(np.array([0.25]))[0] == pytest.approx(0.875)
 
 
