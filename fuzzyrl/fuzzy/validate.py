@@ -42,8 +42,6 @@ from fuzzyrl.io.rule_grammar import KEYWORDS, RuleSyntaxError, parse_rule_spans
 Path = tuple[str | int, ...]
 #: maps a path (and an offset inside the string found there) to a location in the source.
 Locator = Callable[[Path, "int | None"], Location]
-#: offsets of a clause's variable and term names inside the rule string (None: unknown).
-Span = tuple["int | None", "int | None"]
 
 #: output shapes whose α-cut midpoint exists (needed by GARIC's local mean of maximum).
 LMOM_SHAPES = frozenset(
@@ -262,84 +260,90 @@ def _check_operators(rb: RuleBase) -> Iterator[Finding]:
 
 
 # -- rules --------------------------------------------------------------------------------------
-def _offsets(rule: Rule) -> tuple[list[Span], list[Span], int | None]:
-    """Offsets of the names in the rule's text, when the text is this rule's."""
-    if rule.text:
-        try:
-            parsed = parse_rule_spans(rule.text)
-        except RuleSyntaxError:
-            parsed = None
-        if parsed is not None and parsed.rule == rule:
-            return (
-                list(parsed.antecedent_spans),
-                list(parsed.consequent_spans),
-                parsed.weight_offset,
-            )
-    return [(None, None)] * len(rule.antecedents), [(None, None)] * len(rule.consequents), None
+#: where in a rule string a finding points: ("if" | "then", clause index, 0 = variable, 1 = term),
+#: ("with",) for the weight, or None for the whole rule.
+Slot = tuple[str, int, int] | tuple[str] | None
+#: a finding about a rule before its slot is turned into an offset: message, slot, refers.
+_RuleFinding = tuple[str, Slot, tuple[Path, ...]]
+
+
+def _slot_offsets(rule: Rule) -> dict[Slot, int]:
+    """Offsets of the names in the rule's text, when the text is this rule's (else none)."""
+    if not rule.text:
+        return {}
+    try:
+        parsed = parse_rule_spans(rule.text)
+    except RuleSyntaxError:
+        return {}
+    if parsed.rule != rule:
+        return {}
+    offsets: dict[Slot, int] = {}
+    for side, spans in (("if", parsed.antecedent_spans), ("then", parsed.consequent_spans)):
+        for k, (var_offset, term_offset) in enumerate(spans):
+            offsets[(side, k, 0)] = var_offset
+            offsets[(side, k, 1)] = term_offset
+    if parsed.weight_offset is not None:
+        offsets[("with",)] = parsed.weight_offset
+    return offsets
 
 
 def _check_clause(
-    rb: RuleBase,
-    path: Path,
-    side: str,
-    var_name: str,
-    term_name: str,
-    offsets: Span,
-) -> Iterator[Finding]:
+    rb: RuleBase, side: str, k: int, var_name: str, term_name: str
+) -> Iterator[_RuleFinding]:
     own, other = ("inputs", "outputs") if side == "if" else ("outputs", "inputs")
     own_vars = {v.name: v for v in getattr(rb, own)}
-    other_names = {v.name for v in getattr(rb, other)}
     if var_name not in own_vars:
-        if var_name in other_names:
+        if var_name in {v.name for v in getattr(rb, other)}:
             place = "before 'then'" if side == "if" else "after 'then'"
             message = f"'{var_name}' is an {other[:-1]}: only {own} may appear {place}"
         else:
             message = f"unknown {own[:-1]} variable '{var_name}'" + did_you_mean(var_name, own_vars)
-        yield Finding(path, message, offsets[0], refers=((own,), (other,)))
+        yield message, (side, k, 0), ((own,), (other,))
         return
     var = own_vars[var_name]
     if term_name not in var.term_names:
-        yield Finding(
-            path,
-            f"unknown term '{term_name}' of '{var_name}'" + did_you_mean(term_name, var.term_names),
-            offsets[1],
-            refers=((own, var_name, "terms"),),
+        message = f"unknown term '{term_name}' of '{var_name}'" + did_you_mean(
+            term_name, var.term_names
         )
+        yield message, (side, k, 1), ((own, var_name, "terms"),)
 
 
-def _check_rule(rb: RuleBase, i: int, rule: Rule) -> Iterator[Finding]:
-    path: Path = ("rules", i)
-    ant_offsets, cons_offsets, weight_offset = _offsets(rule)
+def _rule_findings(rb: RuleBase, rule: Rule) -> Iterator[_RuleFinding]:
     if not rule.antecedents:
-        yield Finding(path, "a rule needs at least one antecedent")
+        yield "a rule needs at least one antecedent", None, ()
     if not rule.consequents:
-        yield Finding(path, "a rule needs at least one consequent")
+        yield "a rule needs at least one consequent", None, ()
     if rule.connective not in ("and", "or"):
-        yield Finding(path, f"connective must be 'and' or 'or', got {rule.connective!r}")
+        yield f"connective must be 'and' or 'or', got {rule.connective!r}", None, ()
     seen: set[str] = set()
-    for ant, offsets in zip(rule.antecedents, ant_offsets, strict=True):
-        yield from _check_clause(rb, path, "if", ant.variable, ant.term, offsets)
+    for k, ant in enumerate(rule.antecedents):
+        yield from _check_clause(rb, "if", k, ant.variable, ant.term)
         for hedge in ant.hedges:
             if hedge not in HEDGES:
-                yield Finding(path, f"unknown hedge {hedge!r}" + did_you_mean(hedge, HEDGES))
+                yield f"unknown hedge {hedge!r}" + did_you_mean(hedge, HEDGES), None, ()
         if ant.variable in seen:
-            yield Finding(
-                path,
+            message = (
                 f"input '{ant.variable}' appears twice in one rule (a rule holds one term an "
-                "input): split the rule",
-                offsets[0],
+                "input): split the rule"
             )
+            yield message, ("if", k, 0), ()
         seen.add(ant.variable)
     seen.clear()
-    for cons, offsets in zip(rule.consequents, cons_offsets, strict=True):
-        yield from _check_clause(rb, path, "then", cons.variable, cons.term, offsets)
+    for k, cons in enumerate(rule.consequents):
+        yield from _check_clause(rb, "then", k, cons.variable, cons.term)
         if cons.variable in seen:
-            yield Finding(path, f"output '{cons.variable}' appears twice in one rule", offsets[0])
+            yield f"output '{cons.variable}' appears twice in one rule", ("then", k, 0), ()
         seen.add(cons.variable)
     if not _finite(rule.weight) or not 0.0 <= rule.weight <= 1.0:
-        yield Finding(
-            path, f"rule weight must be in [0, 1], got {_fmt(rule.weight)}", weight_offset
-        )
+        yield f"rule weight must be in [0, 1], got {_fmt(rule.weight)}", ("with",), ()
+
+
+def _check_rule(rb: RuleBase, i: int, rule: Rule) -> list[Finding]:
+    found = list(_rule_findings(rb, rule))
+    offsets = _slot_offsets(rule) if found else {}  # parse the text only to point at a problem
+    return [
+        Finding(("rules", i), message, offsets.get(slot), refers) for message, slot, refers in found
+    ]
 
 
 def findings(rb: RuleBase) -> list[Finding]:
