@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import ast
 import json
 import os
 import stat
@@ -431,3 +432,18 @@ def test_windows_line_ends_keep_locations() -> None:
     assert _errors(text) == [
         "demo.yaml:23:36: unknown term 'sofft' of 'brake' — did you mean 'soft'?"
     ]
+
+
+def test_no_eval_or_exec_anywhere_in_the_package() -> None:
+    package = Path(__file__).resolve().parents[2] / "fuzzyrl"
+    calls = []
+    for source in package.rglob("*.py"):
+        tree = ast.parse(source.read_text(), str(source))
+        calls += [
+            f"{source.relative_to(package)}:{node.lineno}"
+            for node in ast.walk(tree)
+            if isinstance(node, ast.Call)
+            and isinstance(node.func, ast.Name)
+            and node.func.id in ("eval", "exec")
+        ]
+    assert calls == []
