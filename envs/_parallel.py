@@ -19,9 +19,10 @@ class PotentialParallelEnv(ParallelEnv[str, Observation, ActionT], Generic[Actio
     """A ParallelEnv of identical agents that live for ``max_cycles`` steps (no termination).
 
     Subclasses build the world in :meth:`_reset_world`, advance it in :meth:`_step_world`
-    (returning one reward per agent, in ``possible_agents`` order), describe one agent's view in
-    :meth:`_observe` and draw the world in :meth:`_draw`. Randomness comes only from ``self.rng``,
-    a ``numpy.random.Generator`` re-created by ``reset(seed=...)``.
+    (returning one reward per agent, in ``possible_agents`` order), describe the agents' views in
+    :meth:`_observe_all` (all at once, vectorised) and draw the world in :meth:`_draw`.
+    Randomness comes only from ``self.rng``, a ``numpy.random.Generator`` re-created by
+    ``reset(seed=...)``.
     """
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "is_parallelizable": True}
@@ -65,7 +66,7 @@ class PotentialParallelEnv(ParallelEnv[str, Observation, ActionT], Generic[Actio
         self.agents = list(self.possible_agents)
         self.cycle = 0
         self._reset_world()
-        return self._observations(), {agent: {} for agent in self.agents}
+        return self.observations(), {agent: {} for agent in self.agents}
 
     def step(
         self, actions: dict[str, ActionT]
@@ -83,7 +84,7 @@ class PotentialParallelEnv(ParallelEnv[str, Observation, ActionT], Generic[Actio
         rewards = self._step_world([actions[agent] for agent in self.possible_agents])
         self.cycle += 1
         truncated = self.cycle >= self.max_cycles
-        observations = self._observations()
+        observations = self.observations()
         agents = self.agents
         if truncated:
             self.agents = []
@@ -104,8 +105,9 @@ class PotentialParallelEnv(ParallelEnv[str, Observation, ActionT], Generic[Actio
     def close(self) -> None:
         """Nothing to release."""
 
-    def _observations(self) -> dict[str, Observation]:
-        return {agent: self._observe(i) for i, agent in enumerate(self.possible_agents)}
+    def observations(self) -> dict[str, Observation]:
+        """The current observation of every agent (what ``reset`` and ``step`` return)."""
+        return dict(zip(self.possible_agents, self._observe_all(), strict=True))
 
     @abstractmethod
     def _reset_world(self) -> None:
@@ -116,8 +118,8 @@ class PotentialParallelEnv(ParallelEnv[str, Observation, ActionT], Generic[Actio
         """Advance the world one step; return the agents' rewards."""
 
     @abstractmethod
-    def _observe(self, index: int) -> Observation:
-        """Observation of agent ``index``."""
+    def _observe_all(self) -> list[Observation]:
+        """The observations of all agents, in ``possible_agents`` order."""
 
     @abstractmethod
     def _draw(self) -> npt.NDArray[np.uint8]:

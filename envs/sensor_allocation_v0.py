@@ -218,26 +218,33 @@ class SensorAllocationEnv(PotentialParallelEnv[npt.NDArray[np.int64]]):
         self.target_xy = np.where(moved > high, 2 * high - moved, moved)
         return reward
 
-    def _observe(self, index: int) -> Observation:
-        own = self.vehicle_xy[index]
-        others = np.delete(self.vehicle_xy, index, axis=0)
-        closeness = 1.0 / (1.0 + squared_distances(own, self.target_xy))
-        x1 = np.where(self.coverage()[index], self.target_values * closeness, 0.0).sum(axis=1)
-        x2 = potential(self.target_xy, others)
+    def _observe_all(self) -> list[Observation]:
+        others = ~np.eye(self.n_vehicles, dtype=bool)
+        closeness = 1.0 / (1.0 + squared_distances(self.vehicle_xy, self.target_xy))
+        tracked = self.target_values * closeness
+        x1 = np.where(self.coverage(), tracked[:, None, :], 0.0).sum(axis=2)
+        x2 = potential(self.target_xy[None], self.vehicle_xy, None, others[:, None])
         candidates = np.clip(
-            own + self.vehicle_step * _unit_moves(), *self._bounds(self.vehicle_size)
+            self.vehicle_xy[:, None, :] + self.vehicle_step * _unit_moves(),
+            *self._bounds(self.vehicle_size),
         )
         y1 = potential(candidates, self.target_xy, self.target_values)
-        y2 = potential(candidates, others)
-        return {
-            "x": np.stack([x1, x2], axis=1).astype(np.float32),
-            "y": np.stack([y1, y2], axis=1).astype(np.float32),
-            "candidates": candidates.astype(np.float32),
-            "position": own.astype(np.float32),
+        y2 = potential(candidates, self.vehicle_xy, None, others[:, None])
+        shared = {
             "vehicle_positions": self.vehicle_xy.astype(np.float32),
             "target_positions": self.target_xy.astype(np.float32),
             "target_values": self.target_values.astype(np.float32),
         }
+        return [
+            {
+                "x": np.stack([x1[k], x2[k]], axis=1).astype(np.float32),
+                "y": np.stack([y1[k], y2[k]], axis=1).astype(np.float32),
+                "candidates": candidates[k].astype(np.float32),
+                "position": self.vehicle_xy[k].astype(np.float32),
+                **{key: value.copy() for key, value in shared.items()},
+            }
+            for k in range(self.n_vehicles)
+        ]
 
     def _draw(self) -> npt.NDArray[np.uint8]:
         canvas = _render.blank(SCREEN_PIXELS, SCREEN_PIXELS)

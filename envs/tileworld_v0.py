@@ -159,33 +159,33 @@ class TileworldEnv(PotentialParallelEnv[np.int64]):
         self.source_values[vanished] = self.rng.uniform(*self.value_range, size=n_new)
         return extracted.sum(axis=1)
 
-    def _perceived(self, centre: npt.NDArray[np.int64], points: npt.ArrayLike) -> np.ndarray:
-        """Which ``points`` lie within the sensory radius of ``centre``."""
+    def _perceived(self, points: npt.NDArray[np.int64]) -> npt.NDArray[np.bool_]:
+        """``seen[i, m]``: point m lies within the sensory radius of agent i."""
         if self.radius is None:
-            return np.ones(len(np.asarray(points)), dtype=bool)
-        return squared_distances(centre, points) <= self.radius**2
+            return np.ones((self.n_agents, len(points)), dtype=bool)
+        return squared_distances(self.agent_xy, points) <= self.radius**2
 
-    def _observe(self, index: int) -> Observation:
-        own = self.agent_xy[index]
-        candidates = np.clip(own + MOVES, 0, self.grid_size - 1)
-        sees_source = self._perceived(own, self.source_xy)
-        sees_agent = self._perceived(own, self.agent_xy)
-        sees_agent[index] = True
-        others = sees_agent.copy()
-        others[index] = False
-        return {
-            "demand_potential": potential(
-                candidates, self.source_xy, self.source_values, sees_source
-            ).astype(np.float32),
-            "agent_potential": potential(candidates, self.agent_xy, None, others).astype(
-                np.float32
-            ),
-            "candidates": candidates,
-            "position": own.copy(),
-            "agent_positions": np.where(sees_agent[:, None], self.agent_xy, -1),
-            "source_positions": np.where(sees_source[:, None], self.source_xy, -1),
-            "source_values": np.where(sees_source, self.source_values, 0.0).astype(np.float32),
-        }
+    def _observe_all(self) -> list[Observation]:
+        candidates = np.clip(self.agent_xy[:, None, :] + MOVES, 0, self.grid_size - 1)
+        sees_source = self._perceived(self.source_xy)
+        others = self._perceived(self.agent_xy) & ~np.eye(self.n_agents, dtype=bool)
+        demand = potential(candidates, self.source_xy, self.source_values, sees_source[:, None])
+        crowd = potential(candidates, self.agent_xy, None, others[:, None])
+        sees_agent = others | np.eye(self.n_agents, dtype=bool)
+        return [
+            {
+                "demand_potential": demand[i].astype(np.float32),
+                "agent_potential": crowd[i].astype(np.float32),
+                "candidates": candidates[i],
+                "position": self.agent_xy[i].copy(),
+                "agent_positions": np.where(sees_agent[i, :, None], self.agent_xy, -1),
+                "source_positions": np.where(sees_source[i, :, None], self.source_xy, -1),
+                "source_values": np.where(sees_source[i], self.source_values, 0.0).astype(
+                    np.float32
+                ),
+            }
+            for i in range(self.n_agents)
+        ]
 
     def demand_field(self) -> npt.NDArray[np.float64]:
         """The total demand potential of every cell, ``[y, x]`` (all sources, no radius)."""

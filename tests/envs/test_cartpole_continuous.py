@@ -167,3 +167,14 @@ def test_same_seed_same_episode() -> None:
 
     assert episode(0) == episode(0)
     assert episode(0) != episode(1)
+
+
+def test_vector_env_truncates_at_the_horizon_then_autoresets() -> None:
+    vector = CartPoleContinuousVectorEnv(num_envs=3, max_episode_steps=3, sutton_barto_reward=True)
+    vector.reset(seed=0)
+    zero = np.zeros((3, 1), dtype=np.float32)
+    truncations = [vector.step(zero)[3].tolist() for _ in range(4)]
+    assert truncations == [[False] * 3, [False] * 3, [True] * 3, [False] * 3]
+    assert vector.steps.tolist() == [0, 0, 0]  # the fourth step was the reset
+    _, reward, _, _, _ = vector.step(zero)
+    assert reward.tolist() == [0.0, 0.0, 0.0] and vector.steps.tolist() == [1, 1, 1]

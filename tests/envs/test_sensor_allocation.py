@@ -65,7 +65,7 @@ def test_sharing_a_target_lowers_the_reward() -> None:
 
 def test_features_x_and_y() -> None:
     env = _placed_env()
-    obs = env._observe(0)
+    obs = env.observations()["vehicle_0"]
     covered = env.coverage()[0]
     d2 = np.sum((env.target_xy - env.vehicle_xy[0]) ** 2, axis=1)
     x1 = [np.sum(env.target_values[c] / (1 + d2[c])) for c in covered]
