@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import string
+
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -101,9 +103,11 @@ def test_tokenize_ends_with_end_token() -> None:
     assert toks[-1].offset == len("if x is 0.5")
 
 
-_NAMES = st.from_regex(r"[A-Za-z_][A-Za-z0-9_]{0,6}", fullmatch=True).filter(
-    lambda s: s not in KEYWORDS
-)
+_NAMES = st.builds(
+    str.__add__,
+    st.sampled_from(string.ascii_letters + "_"),
+    st.text(alphabet=string.ascii_letters + string.digits + "_", max_size=5),
+).filter(lambda s: s not in KEYWORDS)
 _HEDGES = st.tuples(st.booleans(), st.lists(st.sampled_from(["very", "somewhat"]), max_size=3)).map(
     lambda t: ("not",) * t[0] + tuple(t[1])
 )
