@@ -1,0 +1,182 @@
+"""Co-evolutionary PRL for sensor allocation: team performance before and after learning, per λ.
+
+Berenji, Vengerov & Ametha (FUZZ-IEEE 2003). For each TD parameter λ ∈ {0, 0.5, 0.9} and each
+seed, a team of 3 vehicles of ``envs.sensor_allocation_v0`` (6 targets) learns its sensor
+allocation and team motion policies separately, from a common reward
+(:mod:`fuzzyrl.agents.coevolutionary_prl`). Performance is the team's summed reward per step of
+the greedy policies over ``--eval-episodes`` evaluation episodes (the same evaluation worlds before
+and after learning); "before" is the initial rulebases' policy (every θ = 0, so every candidate
+ties and the tie-break is uniformly random).
+
+Writes to ``--out``:
+
+* ``results.json`` — ``{"lambda": [0, 0.5, 0.9], "before": [...], "after": [...]}``, the mean over
+  the seeds at each λ;
+* ``details.json`` — the settings, every seed's before/after, 95 % Student-t intervals, and the
+  learned θ of both policies for every run;
+* ``results.md`` — the before/after × λ table; ``results.png`` — its bar chart;
+* ``rulebases/lambda{λ}_seed{N}_{sensor,motion}.yaml`` — the learned rulebases::
+
+    python examples/prl_sensor_allocation.py --seeds 10 --out runs/prl_sensor_allocation
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+from scipy import stats
+
+from envs import sensor_allocation_v0
+from fuzzyrl.agents.coevolutionary_prl import CoevolutionaryPRLConfig, CoevolutionaryPRLTeam
+from fuzzyrl.train.parallel_loop import Runner
+
+LAMBDAS = (0.0, 0.5, 0.9)
+
+
+def interval(scores: list[float]) -> tuple[float, float]:
+    """Mean and half-width of the 95 % Student-t confidence interval of the mean."""
+    x = np.asarray(scores, dtype=float)
+    if len(x) < 2:
+        return float(x.mean()), 0.0
+    return float(x.mean()), float(stats.t.ppf(0.975, len(x) - 1) * stats.sem(x))
+
+
+def parse_overrides(pairs: list[str]) -> dict[str, object]:
+    """``KEY=VALUE`` pairs (VALUE in JSON, else a string) as a config mapping."""
+    out: dict[str, object] = {}
+    for pair in pairs:
+        key, _, text = pair.partition("=")
+        try:
+            out[key] = json.loads(text)
+        except json.JSONDecodeError:
+            out[key] = text
+    return out
+
+
+def run_one(
+    config: CoevolutionaryPRLConfig, seed: int, train_steps: int, eval_episodes: int
+) -> tuple[float, float, CoevolutionaryPRLTeam]:
+    """Evaluate, train and evaluate again one team; return before, after and the team."""
+    env = sensor_allocation_v0.parallel_env()
+    team = CoevolutionaryPRLTeam(env.possible_agents, seed=seed, config=config)
+
+    def performance() -> float:
+        steps = eval_episodes * env.max_cycles
+        return float(Runner(team, env, seed, stream=1).run(steps, learn=False).sum(axis=1).mean())
+
+    before = performance()
+    Runner(team, env, seed).run(train_steps, learn=True)
+    return before, performance(), team
+
+
+def plot(table: dict[str, list[tuple[float, float]]], path: Path) -> None:
+    """Grouped bars: before and after learning at every λ, with 95 % intervals."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5, 3.5))
+    x = np.arange(len(LAMBDAS))
+    for offset, (name, cells) in zip((-0.2, 0.2), table.items(), strict=True):
+        ax.bar(
+            x + offset,
+            [m for m, _ in cells],
+            0.4,
+            yerr=[h for _, h in cells],
+            capsize=5,
+            label=name,
+        )
+    ax.set_xticks(x, [f"λ = {lam:g}" for lam in LAMBDAS])
+    ax.set_ylabel("team reward per step")
+    ax.set_title("co-evolutionary PRL, sensor allocation")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Parse the arguments, run every λ on every seed, write the results."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument("--train-steps", type=int, default=6000)
+    parser.add_argument("--eval-episodes", type=int, default=5)
+    parser.add_argument("--out", type=Path, default=Path("runs/prl_sensor_allocation"))
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a CoevolutionaryPRLConfig field (repeatable), e.g. --set gamma=0.5",
+    )
+    args = parser.parse_args(argv)
+    overrides = parse_overrides(args.set)
+
+    (args.out / "rulebases").mkdir(parents=True, exist_ok=True)
+    before: dict[float, list[float]] = {lam: [] for lam in LAMBDAS}
+    after: dict[float, list[float]] = {lam: [] for lam in LAMBDAS}
+    theta: dict[str, list[dict[str, list[float]]]] = {f"{lam:g}": [] for lam in LAMBDAS}
+    for lam in LAMBDAS:
+        for seed in range(args.seeds):
+            config = CoevolutionaryPRLConfig.from_dict({**overrides, "trace_decay": lam})
+            b, a, team = run_one(config, seed, args.train_steps, args.eval_episodes)
+            before[lam].append(b)
+            after[lam].append(a)
+            theta[f"{lam:g}"].append(
+                {name: policy.theta[0].tolist() for name, policy in team.policies.items()}
+            )
+            for name, rulebases in team.rulebases().items():
+                rulebases[0].dump(
+                    str(args.out / "rulebases" / f"lambda{lam:g}_seed{seed}_{name}.yaml")
+                )
+            print(f"λ {lam:g} seed {seed}: before {b:.3f} after {a:.3f}", flush=True)
+
+    table = {
+        "before": [interval(before[lam]) for lam in LAMBDAS],
+        "after": [interval(after[lam]) for lam in LAMBDAS],
+    }
+    results = {
+        "lambda": list(LAMBDAS),
+        "before": [m for m, _ in table["before"]],
+        "after": [m for m, _ in table["after"]],
+    }
+    details = {
+        "seeds": args.seeds,
+        "train_steps": args.train_steps,
+        "eval_episodes": args.eval_episodes,
+        "config": CoevolutionaryPRLConfig.from_dict(overrides).to_dict(),
+        "before": {f"{lam:g}": before[lam] for lam in LAMBDAS},
+        "after": {f"{lam:g}": after[lam] for lam in LAMBDAS},
+        "ci95": {name: [h for _, h in cells] for name, cells in table.items()},
+        "after_over_before": [
+            float(np.mean(np.divide(after[lam], before[lam]))) for lam in LAMBDAS
+        ],
+        "theta": theta,
+    }
+    (args.out / "results.json").write_text(json.dumps(results, indent=1))
+    (args.out / "details.json").write_text(json.dumps(details, indent=1))
+    header = " | ".join(f"λ = {lam:g}" for lam in LAMBDAS)
+    lines = [
+        f"Sensor allocation: team reward per step, mean ± 95 % CI over {args.seeds} seeds "
+        f"({args.train_steps} training steps, {args.eval_episodes} evaluation episodes).",
+        "",
+        f"| | {header} |",
+        "|---|" + "---|" * len(LAMBDAS),
+    ]
+    for name, cells in table.items():
+        lines.append(
+            f"| {name} learning | " + " | ".join(f"{m:.3f} ± {h:.3f}" for m, h in cells) + " |"
+        )
+    ratios = " | ".join(f"{r:.2f}" for r in details["after_over_before"])
+    lines.append(f"| after / before | {ratios} |")
+    (args.out / "results.md").write_text("\n".join(lines) + "\n")
+    plot(table, args.out / "results.png")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    main()

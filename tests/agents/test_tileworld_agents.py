@@ -1,0 +1,102 @@
+"""MAC-FRL tileworld teams: the TD step, parameter sharing, what is learned, and the protocol."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from envs import tileworld_v0
+from fuzzyrl.agents.tileworld_agents import MACFRLConfig, MACFRLTeam
+from fuzzyrl.train.parallel_loop import Runner
+
+RADIUS_UNLIMITED = None
+
+
+def train_and_test(kind: str, seed: int, radius: float | None = RADIUS_UNLIMITED, **cfg):
+    """The paper's protocol: 1 000 training steps, then 100 greedy test steps, same world."""
+    env = tileworld_v0.parallel_env(radius=radius)
+    team = MACFRLTeam(env.possible_agents, seed=seed, config=MACFRLConfig(kind=kind, **cfg))
+    runner = Runner(team, env, seed)
+    runner.run(1000, learn=True)
+    score = runner.run(100, learn=False).sum(axis=1).mean()
+    return float(score), team, env
+
+
+def observation(demand: list[float], agents: list[float]) -> dict[str, np.ndarray]:
+    """A tileworld observation with the given per-move potentials (move 0 first)."""
+    return {
+        "demand_potential": np.asarray(demand, dtype=np.float32),
+        "agent_potential": np.asarray(agents, dtype=np.float32),
+    }
+
+
+def test_one_step_is_the_fuzzy_q_learning_update_shared_in_agent_order():
+    team = MACFRLTeam(["a", "b"], seed=0, config=MACFRLConfig(gamma=0.5, learning_rate=0.5))
+    ramp = np.linspace(0.0, 1.0, 9)
+    obs = {"a": observation(ramp, np.zeros(9)), "b": observation(ramp, np.ones(9))}
+    nxt = {"a": observation(np.full(9, 1.0), np.zeros(9)), "b": observation(ramp, ramp)}
+    team.observe(obs, {"a": 8, "b": 1}, {"a": 1.0, "b": 2.0}, nxt, dict.fromkeys("ab", False), {})
+    # a first: cell 8 has demand 1 and agent potential 0, so only rule 3 (LARGE, SMALL) fires;
+    # θ = 0 everywhere, so δ = 1 and θ3 = 0.5 · 1 · 1
+    theta = np.array([0.0, 0.0, 0.5, 0.0])
+    # then b, on the θ a has updated: cell 1 has demand 1/8 and agent potential 1, so rules 2
+    # (SMALL, LARGE) and 4 (LARGE, LARGE) fire with 7/8 and 1/8; at the next state move k has
+    # demand = agent potential = k/8, and the best of them is k = 4: w3 = 1/2 · 1/2, Q = 0.125
+    w_b = np.array([0.0, 7 / 8, 0.0, 1 / 8])
+    delta_b = 2.0 + 0.5 * 0.125 - w_b @ theta
+    theta = theta + 0.5 * delta_b * w_b
+    np.testing.assert_allclose(team.policy.theta, [theta, theta], atol=1e-6)
+
+
+def test_independent_learners_keep_their_own_consequents():
+    env = tileworld_v0.parallel_env(radius=None)
+    team = MACFRLTeam(env.possible_agents, seed=0, config=MACFRLConfig(parameter_sharing=False))
+    Runner(team, env, seed=0).run(100, learn=True)
+    theta = team.policy.theta
+    assert len(team.rulebases()) == 5
+    assert not np.allclose(theta[0], theta[1])
+
+
+def test_independent_agents_do_not_see_the_team_and_random_agents_do_not_learn():
+    team = MACFRLTeam(["a"], seed=0, config=MACFRLConfig(kind="independent"))
+    assert tuple(team.inputs) == ("demand_potential",)
+    fis = team.policy.learners[0].fis
+    fis.params[fis.param_index("q", "q2")] = 1.0  # demand LARGE is worth more than SMALL
+    demand = np.linspace(0.0, 0.8, 9)
+    crowded = team.predict({"a": observation(demand, np.linspace(1.0, 0.0, 9))})
+    empty = team.predict({"a": observation(demand, np.zeros(9))})
+    assert crowded == empty == {"a": 8}
+
+    _, rand, _ = train_and_test("random", seed=0)
+    assert np.all(rand.policy.theta == 0.0)
+
+
+@pytest.mark.parametrize("radius", [5.0, RADIUS_UNLIMITED])
+def test_learned_consequents_prefer_high_demand_and_low_agent_potential(radius):
+    _, team, _ = train_and_test("coordinating", seed=1, radius=radius)
+    q = dict(zip(("SS", "SL", "LS", "LL"), team.policy.theta[0], strict=True))
+    assert q["LS"] > q["SS"] + 0.5  # demand LARGE beats SMALL, at low agent potential
+    assert q["LS"] > q["LL"] + 0.5  # agent potential SMALL beats LARGE, at high demand
+    rb = team.rulebases()[0]
+    assert [t.params[0] for t in rb.outputs[0].terms] == pytest.approx(list(q.values()))
+
+
+def test_coordinating_agents_beat_random_ones():
+    gains = []
+    for seed in range(3):
+        coordinating, _, _ = train_and_test("coordinating", seed)
+        random, _, _ = train_and_test("random", seed)
+        gains.append(coordinating / random - 1.0)
+    assert min(gains) > 0.2, gains
+
+
+def test_runner_continues_the_episode_then_resets_with_the_next_seed():
+    env = tileworld_v0.parallel_env(radius=None, max_cycles=30)
+    team = MACFRLTeam(env.possible_agents, seed=3)
+    runner = Runner(team, env, seed=3)
+    train = runner.run(20, learn=True)
+    test = runner.run(10, learn=False)
+    assert train.shape == (20, 5) and test.shape == (10, 5)
+    assert env.cycle == 30 and runner.episodes == 1 and not env.agents
+    runner.run(1, learn=False)
+    assert runner.episodes == 2 and env.cycle == 1
