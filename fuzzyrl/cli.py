@@ -11,6 +11,9 @@ registered with :func:`command` together with a function that declares its argum
         ...
         return 0
 
+Import what a subcommand needs (matplotlib, the learners) inside its function, so that the other
+subcommands start fast.
+
 Bad input never shows a traceback: a :class:`~fuzzyrl.errors.RulebaseError` raised anywhere is
 printed as ``file:line:column: message`` lines, an unreadable file as one clear line, and the
 status is 2 (as for a usage error).
@@ -27,8 +30,8 @@ from pathlib import Path
 from fuzzyrl import __version__
 from fuzzyrl.errors import RulebaseError
 
-#: exit status: success, bad input (or bad usage).
-OK, BAD_INPUT = 0, 2
+#: exit status: success, bad input (or bad usage), interrupted (Ctrl-C, as a shell reports it).
+OK, BAD_INPUT, INTERRUPTED = 0, 2, 130
 
 Run = Callable[[argparse.Namespace], int]
 Configure = Callable[[argparse.ArgumentParser], None]
@@ -183,4 +186,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         _print_problems(err)
     except OSError as err:
         print(f"fuzzyrl: {_unreadable(err.filename or '', err)}", file=sys.stderr)
+    except KeyboardInterrupt:
+        print("fuzzyrl: interrupted", file=sys.stderr)
+        return INTERRUPTED
     return BAD_INPUT
