@@ -65,10 +65,6 @@ def _print_problems(err: RulebaseError) -> None:
         print(problem)
 
 
-def _unreadable(path: str, err: OSError) -> str:
-    return f"{path}: cannot read: {err.strerror or err}"
-
-
 # -- validate -----------------------------------------------------------------------------------
 def _validate_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
@@ -102,7 +98,7 @@ def validate(args: argparse.Namespace) -> int:
             _print_problems(err)
             status = BAD_INPUT
         except OSError as err:
-            print(_unreadable(path, err))
+            print(f"{path}: cannot read: {err.strerror or err}")
             status = BAD_INPUT
         else:
             print(
@@ -185,7 +181,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except RulebaseError as err:
         _print_problems(err)
     except OSError as err:
-        print(f"fuzzyrl: {_unreadable(err.filename or '', err)}", file=sys.stderr)
+        where = f"{err.filename}: " if err.filename else ""
+        print(f"fuzzyrl: {where}{err.strerror or err}", file=sys.stderr)
     except KeyboardInterrupt:
         print("fuzzyrl: interrupted", file=sys.stderr)
         return INTERRUPTED

@@ -145,7 +145,7 @@ def test_errors_from_any_subcommand_are_printed_not_raised(
     status, out = _run(["fail", "file"], capsys)
     assert (status, out.strip()) == (
         2,
-        "fuzzyrl: runs/missing.zip: cannot read: No such file or directory",
+        "fuzzyrl: runs/missing.zip: No such file or directory",
     )
 
 
