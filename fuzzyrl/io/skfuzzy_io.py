@@ -254,14 +254,11 @@ def skfuzzy_outputs(
 
 # -- scikit-fuzzy -> RuleBase --------------------------------------------------------------------
 def _tidy(params: Sequence[float], universe: np.ndarray) -> tuple[float, ...]:
-    """Parameters snapped to a universe point within 1e-9 of the span, others rounded to 12
-    significant digits (undoes the round-off of identification)."""
+    """Parameters rounded to 12 significant digits of the universe's span (undoes the round-off
+    of identification: 4.999999999999999 → 5.0, -8e-16 → 0.0)."""
     span = float(universe[-1] - universe[0])
-    out = []
-    for p in params:
-        near = universe[np.argmin(np.abs(universe - p))]
-        out.append(float(near) if abs(p - near) <= 1e-9 * span else float(f"{float(p):.12g}"))
-    return tuple(out)
+    decimals = max(0, 12 - int(np.floor(np.log10(span))))
+    return tuple(float(f"{float(p):.{decimals}f}") + 0.0 for p in params)
 
 
 def _line(x: np.ndarray, y: np.ndarray) -> tuple[float, float] | None:
@@ -434,7 +431,9 @@ def from_skfuzzy(system: ctrl.ControlSystem, *, name: str = "skfuzzy") -> RuleBa
     if not rules:
         raise _fail("<skfuzzy>", "the control system has no rules")
     ands = {
-        _func_name(r.and_func, _AND_FUNCS | {"product": (accumulation_mult,)}, "and_func")
+        _func_name(
+            r.and_func, {**_AND_FUNCS, "product": (np.multiply, accumulation_mult)}, "and_func"
+        )
         for r in rules
     }
     ors = {_func_name(r.or_func, _OR_FUNCS, "or_func") for r in rules}
