@@ -51,7 +51,8 @@ class InputError(FuzzyRLError, ValueError):
 def did_you_mean(name: str, candidates: Iterable[str]) -> str:
     """`` — did you mean 'X'?`` for the closest candidate, or the list of valid names."""
     candidates = list(candidates)
-    close = difflib.get_close_matches(name, candidates, n=1, cutoff=0.5)
+    same_letters = [c for c in candidates if c.lower() == name.lower()]
+    close = same_letters or difflib.get_close_matches(name, candidates, n=1, cutoff=0.5)
     if close:
         return f" — did you mean '{close[0]}'?"
     if candidates:

@@ -221,3 +221,8 @@ def test_model_locations_are_used() -> None:
     assert str(p.where) == f"f.yaml:12:{5 + len('if x is ')}"
     (p,) = problems(rb.replace(operators=Operators(conjunction="avg")))
     assert str(p.where) == "demo.py"
+
+
+def test_suggestion_ignores_case() -> None:
+    (msg,) = _messages(_base(rules=(parse_rule("if x is lo then y is POS"),)))
+    assert msg == "unknown term 'lo' of 'x' — did you mean 'LO'?"
