@@ -10,9 +10,10 @@ aggregate is then built from the ``result.json`` files, not from Tune's results,
 give identical files. Tune's own records go to ``OUT/ray/``.
 
 Without an address a local Ray instance is started with ``workers`` CPUs (no dashboard, workers'
-output not forwarded, Ray's logging at ERROR level, Tune's console output silent) and shut down
-at the end; with one, the sweep joins that running cluster and runs at most ``workers`` trials at
-a time.
+output not forwarded, Ray's logging at ERROR level, Tune's console output silent: a trial's
+failure is its progress line, its traceback is in Tune's records) and shut down at the end; with
+one, the sweep joins that running cluster and runs at most ``workers`` trials at a time (as many
+as the cluster fits when not given).
 """
 
 from __future__ import annotations
@@ -91,6 +92,7 @@ def run_ray(
     else:
         ray.init(address=address, log_to_driver=False, logging_level=logging.ERROR)
     by_id = {t.id: t for t in trials}
+    total = len(trials)
     failed: dict[str, str] = {}
 
     class Progress(tune.Callback):  # type: ignore[misc, valid-type]
@@ -103,7 +105,7 @@ def run_ray(
             if error is not None:
                 failed[ours.id] = error
             self.done += 1
-            log(progress_line(self.done, len(trials), ours, error))
+            log(progress_line(self.done, total, ours, error))
 
         def on_trial_complete(self, iteration: int, trials: Any, trial: Any, **info: Any) -> None:
             self._line(trial, None)
@@ -111,12 +113,16 @@ def run_ray(
         def on_trial_error(self, iteration: int, trials: Any, trial: Any, **info: Any) -> None:
             self._line(trial, _error_line(trial))
 
+    tune_log = logging.getLogger("ray.tune")  # a failed trial is one progress line, not a traceback
+    level = tune_log.level
+    tune_log.setLevel(logging.CRITICAL)
     try:
         tune.Tuner(
             _trainable,
             param_space={"trial": tune.grid_search([asdict(t) for t in trials])},
             tune_config=tune.TuneConfig(
                 max_concurrent_trials=workers,
+                reuse_actors=True,
                 trial_dirname_creator=lambda t: t.config["trial"]["id"],
             ),
             run_config=tune.RunConfig(
@@ -128,6 +134,7 @@ def run_ray(
             ),
         ).fit()
     finally:
+        tune_log.setLevel(level)
         ray.shutdown()
     return failed
 
