@@ -19,7 +19,9 @@ writes its run; the trial's ``result.json`` (id, point, seed and the run's final
 written atomically after everything else, and a trial is finished exactly when that file is
 there. Running the sweep again skips finished trials and starts unfinished ones afresh (their
 folder, half-written by a killed run, is emptied first), so a killed sweep loses nothing that
-had finished and redoes nothing.
+had finished and redoes nothing. ``result.json`` also records the SHA-256 of the experiment file
+the trial ran; a rerun warns about finished trials whose experiment file has changed since (it
+keeps their results: delete their folders to redo them).
 
 Random points are drawn from ``numpy.random.default_rng(search_seed)`` in the file's parameter
 order, so the same sweep file always gives the same trials.
@@ -196,6 +198,11 @@ def trial_id(point: Mapping[str, Any], seed: int) -> str:
     return hashlib.sha256(text.encode("utf-8")).hexdigest()[:12]
 
 
+def file_digest(path: Path) -> str:
+    """SHA-256 of a file's bytes (hex)."""
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
 def _short(value: Any) -> str:
     return f"{value:.4g}" if isinstance(value, float) else str(value)
 
@@ -279,6 +286,7 @@ def run_trial(trial: Trial) -> dict[str, Any]:
         "point": trial.point,
         "seed": trial.seed,
         "metrics": {k: float(v) for k, v in metrics.items()},
+        "experiment_sha256": file_digest(Path(trial.experiment)),
     }
     atomic_write(trial.result_path, json.dumps(result, indent=1) + "\n")
     return result
@@ -362,6 +370,7 @@ def run_sweep(
         + (f" ({backend}, {n_workers or 'cluster'} workers)" if pending else "")
         + f" -> {sweep.out}"
     )
+    _warn_stale(sweep, trials, log)
     failed: dict[str, str] = {}
     if pending and backend == "local":
         failed = run_local(pending, n_workers or 1, log)
@@ -371,6 +380,19 @@ def run_sweep(
         failed = run_ray(pending, n_workers, address, sweep.out, log)
     summary, table = aggregate(sweep, trials)
     return SweepOutcome(trials, len(trials) - len(pending), failed, summary, table)
+
+
+def _warn_stale(sweep: Sweep, trials: Sequence[Trial], log: Log) -> None:
+    """Warn about finished trials that ran an experiment file other than today's (their results
+    are kept: a trial's id is its point and seed)."""
+    digest = file_digest(sweep.experiment)
+    stale = [t for t in trials if (r := read_result(t)) and r.get("experiment_sha256") != digest]
+    if stale:
+        log(
+            f"warning: {len(stale)} finished trials ran another version of "
+            f"{sweep.experiment.name}; their results are kept (delete their folders in "
+            f"{sweep.out / 'trials'} to redo them)"
+        )
 
 
 # -- the aggregate --------------------------------------------------------------------------
