@@ -1,0 +1,431 @@
+"""GARIC-Q and MULTI-GARIC-Q: a society of GARIC agents, one chosen each step by fuzzy Q-learning.
+
+Sources: Berenji (1996), "Fuzzy Q-learning for generalization of reinforcement learning",
+FUZZ-IEEE; Berenji & Saraf (1998), "Competition and collaboration among fuzzy reinforcement
+learning agents", FUZZ-IEEE; the fuzzy RL tutorial (seed ``001``, the GARIC-Q slides);
+``spec/algorithms.md`` §3. Marks: **[paper]** what the sources give; **[ours]** every choice they
+leave open.
+
+The society
+    K agents, each a :class:`~fuzzyrl.agents.garic.GARIC` (ASN + AEN + SAM) with its own
+    rulebase [paper]. The society is the agent's rulebase (member 0) plus the rulebases passed as
+    ``society=`` (heterogeneous: any rule sets and label sets over the observation's components,
+    e.g. the 9 angle rules alone, the 13 rules, a 5-label base); without them, member 0 and
+    ``agents − 1`` perturbations of it, member k's consequent labels scaled by factors
+    ``U(1 − perturbation, 1 + perturbation)`` drawn from the seed and k (:func:`detune`) [ours].
+    Every member has the GARIC hyper-parameters of the config (one learning setting for all
+    [ours]) and its own RNG, seeded from ``(seed, k)`` [ours].
+
+Agent values [paper]
+    Rule i of agent k has a value ``fq_ik`` (initially ``fq_init`` = 0 [ours]: r ≤ 0, so 0 is
+    optimistic and an untried agent is worth trying). ``FQ_k(x) = Σ_i fq_ik α_ik(x) / Σ_i α_ik(x)``,
+    α_ik the rule strengths of agent k (0 when no rule of k fires [ours]).
+
+Selection [paper: Boltzmann; the schedule: ours]
+    Each step the winner is drawn with ``P(k) ∝ exp(FQ_k(x) / T_t)``, ``T_t = max(T_min,
+    T_0 · d^t)`` over the agent's steps t (``temperature``, ``temperature_decay``,
+    ``temperature_min``). Only the winner acts: its ASN recommends F, its SAM applies F'.
+
+Learning [paper]
+    The winner updates its AEN and ASN by GARIC's rules (its own ``observe``), then its fq values:
+    ``ΔFQ = β (r + γ V(y) − V(x))`` with ``V(x) = FQ_winner(x)`` and ``V(y) = max_k FQ_k(y)``;
+    ``Δfq_i = λ ρ_i ΔFQ``, ``ρ_i = α_i / Σ_i α_i`` (the winner's strengths at x). r = −1 on failure,
+    0 in the viable zone. ``V(y) = 0`` when the env terminates (a failure: nothing is
+    bootstrapped from the terminal state); on a truncation (the success horizon) V(y) is
+    bootstrapped (Gymnasium's meaning of a time limit) [ours]. β, γ, λ are ``q_beta``,
+    ``q_gamma``, ``q_lambda`` [values: ours]. The fq values use the α computed before the
+    step's ASN update (x) and after it (y) [ours]; α(y) is reused as α of the next decision.
+
+Restarts [paper]
+    After each success (the horizon) or failure the env is reset by the loop and a new trial
+    starts; fq values, ASNs, AENs and the temperature carry over, each member's per-trial GARIC
+    memory is reset.
+
+Members that do not win [ours — the sources are silent]
+    A GARIC agent's per-trial memory (the previous v and F' for the sign of ∂v/∂F, r̂[t−1] for
+    the SAM's σ, its traces) describes consecutive steps of *its own* control. When a member
+    takes over from another one (it did not win the previous step), it starts a new control run
+    (its ``on_episode_start``): r̂ = 0, so σ = ``sigma_scale`` (GARIC's start of a trial), and
+    no ASN update on that first step since ∂v/∂F has no previous value of its own. Non-winners
+    in GARIC-Q learn nothing from the step.
+
+MULTI-GARIC-Q [paper: one evaluator learning from all agents' hypothetical experiences; the
+reading below: ours]
+    The AEN is shared (the same weight arrays in every member — which therefore need the same
+    AEN inputs, e.g. the same input variables) and is updated once per real transition, by the
+    winner's GARIC step (a state-value critic cannot be updated from actions that were not
+    applied: the next state exists only for F'). The hypothetical experience of member k ≠
+    winner is "my recommendation F_k was perturbed into the applied F'": its ASN takes GARIC's
+    step ``Δp_k = η r̂ s_k sgn(∂v/∂F) ∂F_k/∂p_k`` with the shared r̂ of the transition, its own
+    perturbation ``s_k = (F' − F_k)/σ`` (σ the winner's SAM σ of the step; |s_k| clipped at
+    ``hypothetical_clip`` [ours: F' may be far from F_k, and an unclipped s_k would take steps
+    many times GARIC's]) and the sign of ∂v/∂F from the society's last two steps (shared v and
+    applied F'; 0 on a trial's first step) [ours]. The winner's own step is GARIC's, as in GARIC-Q.
+
+Metrics
+    Each episode's record carries ``share_k`` (the share of the episode's decisions agent k won)
+    and ``temperature`` (T at the episode's end); :attr:`GARICQ.wins` counts all decisions.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+
+from fuzzyrl.agents.base import Agent, AgentConfig
+from fuzzyrl.agents.garic import GARIC, GARICConfig, detune
+from fuzzyrl.fuzzy.compiled import CompiledFIS
+from fuzzyrl.fuzzy.model import RuleBase, Variable
+
+Array = np.ndarray
+
+
+@dataclasses.dataclass
+class GARICQConfig(GARICConfig):
+    """GARIC-Q's hyper-parameters: GARIC's (every member's) plus the society's (all [ours])."""
+
+    #: K when the society is perturbations of the agent's rulebase (no ``society=`` given)
+    agents: int = 5
+    #: member k > 0 scales each consequent label by U(1 − p, 1 + p) (perturbation societies)
+    perturbation: float = 0.2
+    temperature: float = 0.1  #: Boltzmann temperature T_0 at step 0
+    temperature_decay: float = 0.9999  #: T_t = max(T_min, T_0 · decay^t), t the agent's steps
+    temperature_min: float = 0.01  #: T_min
+    q_beta: float = 0.1  #: β of ΔFQ = β (r + γ V(y) − V(x))
+    q_gamma: float = 0.9  #: γ of the fq values
+    q_lambda: float = 1.0  #: λ of Δfq_i = λ ρ_i ΔFQ
+    fq_init: float = 0.0  #: initial fq of every rule (0: optimistic, r ≤ 0)
+    #: MULTI-GARIC-Q: |s_k| of a hypothetical perturbation is clipped here (SAM s ~ N(0, 1))
+    hypothetical_clip: float = 3.0
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.agents < 1:
+            raise ValueError(f"agents must be at least 1, got {self.agents}")
+        if not 0.0 < self.temperature_min <= self.temperature:
+            raise ValueError("need 0 < temperature_min <= temperature")
+        if not 0.0 < self.temperature_decay <= 1.0:
+            raise ValueError(f"temperature_decay must be in (0, 1], got {self.temperature_decay}")
+
+    def member_config(self) -> GARICConfig:
+        """The GARIC config every member runs with (this config's GARIC fields)."""
+        return GARICConfig(
+            **{f.name: getattr(self, f.name) for f in dataclasses.fields(GARICConfig)}
+        )
+
+
+@dataclasses.dataclass
+class _Structure:
+    """Members whose rulebases differ only in label parameters: their strengths in one call."""
+
+    fis: CompiledFIS  #: the first member's (the structure's evaluator)
+    members: list[int]
+    fq: Array  #: [n_members, n_rules]; row j is member ``members[j]``'s fq values
+
+
+class GARICQ(Agent):
+    """GARIC-Q: a society of GARIC agents; a Boltzmann draw over their FQ values picks who acts.
+
+    Parameters
+    ----------
+    rulebase
+        Member 0's rulebase.
+    observation_space, action_space, seed, config
+        As every :class:`~fuzzyrl.agents.base.Agent` (config: :class:`GARICQConfig`).
+    society
+        The other members' rulebases (heterogeneous societies); without it, ``config.agents − 1``
+        perturbations of ``rulebase``. Members pick their inputs from the observation by name
+        (``config.observation``) when their input sets differ.
+    """
+
+    name = "garic_q"
+    config_class = GARICQConfig
+    config: GARICQConfig
+
+    def __init__(
+        self,
+        rulebase: RuleBase,
+        observation_space: spaces.Space,
+        action_space: spaces.Space,
+        seed: int = 0,
+        config: AgentConfig | None = None,
+        society: Sequence[RuleBase] | None = None,
+    ) -> None:
+        self._society_arg = None if society is None else list(society)
+        super().__init__(rulebase, observation_space, action_space, seed, config)
+
+    # -- construction ---------------------------------------------------------------------------
+    def _setup(self) -> None:
+        cfg = self.config
+        base = self.fis.rulebase
+        if self._society_arg is not None:
+            rulebases = [base, *self._society_arg]
+        else:
+            rulebases = [base] + [
+                detune(
+                    base, _child_seed(self.seed, k), 1.0 - cfg.perturbation, 1.0 + cfg.perturbation
+                )
+                for k in range(1, cfg.agents)
+            ]
+        self._build(rulebases)
+
+    def _build(self, rulebases: Sequence[RuleBase]) -> None:
+        """Create the members, their fq values and the structure groups."""
+        cfg = self.config
+        member_cfg = cfg.member_config()
+        self.members = [
+            GARIC(
+                rb, self.observation_space, self.action_space, _child_seed(self.seed, k), member_cfg
+            )
+            for k, rb in enumerate(rulebases)
+        ]
+        self.fis = self.members[0].fis  # the agent's rulebase is member 0's
+        groups: dict[Any, _Structure] = {}
+        for k, m in enumerate(self.members):
+            key = _structure_key(m.fis.rulebase)
+            if key not in groups:
+                groups[key] = _Structure(m.fis, [], np.zeros((0, m.fis.n_rules)))
+            groups[key].members.append(k)
+        self._groups = list(groups.values())
+        for g in self._groups:
+            g.fq = np.full((len(g.members), g.fis.n_rules), cfg.fq_init)
+        self._slot = {k: (g, j) for g in self._groups for j, k in enumerate(g.members)}
+        self.wins = np.zeros(len(self.members), dtype=np.int64)
+        self._episode_wins = np.zeros(len(self.members), dtype=np.int64)
+        self._alpha: list[Array] | None = None
+        self._winner: int | None = None
+        self._step: tuple[int, Array, float] | None = None
+
+    @property
+    def K(self) -> int:
+        """Number of agents in the society."""
+        return len(self.members)
+
+    def fq(self, k: int) -> Array:
+        """Agent k's rule values fq_ik (a view: writing it changes the agent)."""
+        g, j = self._slot[k]
+        return g.fq[j]
+
+    # -- values and selection -------------------------------------------------------------------
+    def temperature(self) -> float:
+        """T_t of the Boltzmann draw at the agent's current step."""
+        cfg = self.config
+        return max(cfg.temperature_min, cfg.temperature * cfg.temperature_decay**self.num_timesteps)
+
+    def strengths(self, obs: Any) -> list[Array]:
+        """Every agent's rule strengths α_k at ``obs`` (one engine call a rulebase structure)."""
+        out: list[Array] = [None] * self.K  # type: ignore[list-item]
+        for g in self._groups:
+            x = self.members[g.members[0]].inputs(obs)
+            if len(g.members) == 1:
+                out[g.members[0]] = g.fis.strengths(x)
+                continue
+            P = np.stack([self.members[k].fis.params for k in g.members])
+            W = g.fis.strengths(np.broadcast_to(x, (len(g.members), x.size)), params=P)
+            for j, k in enumerate(g.members):
+                out[k] = W[j]
+        return out
+
+    def values(self, alpha: Sequence[Array]) -> Array:
+        """FQ_k = Σ_i fq_ik α_ik / Σ_i α_ik of every agent (0 where no rule of k fires)."""
+        FQ = np.zeros(self.K)
+        for k, a in enumerate(alpha):
+            s = a.sum()
+            if s > 0.0:
+                FQ[k] = float(self.fq(k) @ a) / s
+        return FQ
+
+    def _draw(self, FQ: Array) -> int:
+        z = (FQ - FQ.max()) / self.temperature()
+        cdf = np.cumsum(np.exp(z))
+        return int(min(np.searchsorted(cdf, self.rng.random() * cdf[-1], side="right"), self.K - 1))
+
+    # -- hooks ----------------------------------------------------------------------------------
+    def on_episode_start(self, obs: Any, info: dict[str, Any]) -> None:
+        self._alpha = None
+        self._winner = None
+        self._episode_wins[:] = 0
+
+    def act(self, obs: Any) -> Array:
+        alpha = self._alpha if self._alpha is not None else self.strengths(obs)
+        FQ = self.values(alpha)
+        k = self._draw(FQ)
+        winner = self.members[k]
+        if k != self._winner:  # a takeover starts the member's own control run [ours]
+            winner.on_episode_start(obs, {})
+        self._winner = k
+        self.wins[k] += 1
+        self._episode_wins[k] += 1
+        self._step = (k, alpha[k], float(FQ[k]))
+        return winner.act(obs)
+
+    def observe(
+        self,
+        obs: Any,
+        action: Any,
+        reward: float,
+        next_obs: Any,
+        terminated: bool,
+        truncated: bool,
+        info: dict[str, Any],
+    ) -> None:
+        k = self._step[0]
+        self.members[k].observe(obs, action, reward, next_obs, terminated, truncated, info)
+        self._learn_fq(next_obs, terminated, truncated, info)
+
+    def _learn_fq(
+        self, next_obs: Any, terminated: bool, truncated: bool, info: dict[str, Any]
+    ) -> None:
+        """The fq step of the winner: ΔFQ = β (r + γ V(y) − V(x)), Δfq_i = λ ρ_i ΔFQ."""
+        cfg = self.config
+        k, alpha_x, v_x = self._step
+        r = -1.0 if bool(info.get("failure", terminated)) else 0.0
+        if terminated:
+            v_y, alpha_y = 0.0, None
+        else:
+            alpha_y = self.strengths(next_obs)
+            v_y = float(self.values(alpha_y).max())
+        s = alpha_x.sum()
+        if s > 0.0:
+            delta = cfg.q_beta * (r + cfg.q_gamma * v_y - v_x)
+            self.fq(k)[:] += (cfg.q_lambda * delta / s) * alpha_x
+        self._alpha = None if truncated else alpha_y
+
+    def on_episode_end(self, terminated: bool, truncated: bool, info: dict[str, Any]) -> None:
+        for m in self.members:
+            m.on_episode_end(terminated, truncated, info)
+        self._alpha = None
+        self._winner = None
+
+    def best_agent(self, obs: Any) -> int:
+        """The agent of the highest FQ at ``obs`` (ties: the lowest index)."""
+        return int(np.argmax(self.values(self.strengths(obs))))
+
+    def predict(self, obs: Any, deterministic: bool = True) -> Array:
+        """The best agent's ASN force (deterministic) or a Boltzmann-drawn agent's SAM action."""
+        if deterministic:
+            return self.members[self.best_agent(obs)].predict(obs, True)
+        k = self._draw(self.values(self.strengths(obs)))
+        return self.members[k].predict(obs, False)
+
+    def episode_metrics(self) -> dict[str, float]:
+        n = max(int(self._episode_wins.sum()), 1)
+        out = {f"share_{k}": float(w) / n for k, w in enumerate(self._episode_wins)}
+        out["temperature"] = self.temperature()
+        return out
+
+    def rulebase(self) -> RuleBase:
+        """The learned rulebase of the agent that won the most decisions so far."""
+        return self.members[int(np.argmax(self.wins))].rulebase()
+
+    def rulebases(self) -> list[RuleBase]:
+        """Every agent's learned rulebase, in society order."""
+        return [m.rulebase() for m in self.members]
+
+    # -- persistence ----------------------------------------------------------------------------
+    def _arrays(self) -> dict[str, Array]:
+        out: dict[str, Array] = {
+            "society": np.array([m.fis.rulebase.dump() for m in self.members]),
+            "wins": self.wins,
+        }
+        for k, m in enumerate(self.members):
+            out.update({f"m{k}.{name}": a for name, a in m._arrays().items()})
+            out[f"m{k}.fq"] = self.fq(k)
+        return out
+
+    def _set_arrays(self, arrays: dict[str, Array]) -> None:
+        from fuzzyrl import load_rulebase
+
+        texts = [str(t) for t in arrays["society"]]
+        if texts != [m.fis.rulebase.dump() for m in self.members]:
+            self._build([load_rulebase(f"society[{k}]", text=t) for k, t in enumerate(texts)])
+        self.wins[:] = arrays["wins"]
+        for k, m in enumerate(self.members):
+            prefix = f"m{k}."
+            m._set_arrays({n[len(prefix) :]: a for n, a in arrays.items() if n.startswith(prefix)})
+            self.fq(k)[:] = arrays[f"m{k}.fq"]
+
+    def _scalars(self) -> dict[str, Any]:
+        return {"member_rng": [m.rng.bit_generator.state for m in self.members]}
+
+    def _set_scalars(self, scalars: dict[str, Any]) -> None:
+        for m, state in zip(self.members, scalars["member_rng"], strict=True):
+            m.rng.bit_generator.state = state
+
+
+class MultiGARICQ(GARICQ):
+    """MULTI-GARIC-Q: GARIC-Q with one shared AEN; every agent's ASN learns from each transition."""
+
+    name = "multi_garic_q"
+
+    def _build(self, rulebases: Sequence[RuleBase]) -> None:
+        super()._build(rulebases)
+        teacher = self.members[0]
+        for k, m in enumerate(self.members[1:], start=1):
+            if m.aen_a.shape != teacher.aen_a.shape:
+                raise ValueError(
+                    f"MULTI-GARIC-Q shares one AEN: agent {k} ({m.fis.rulebase.name}) has "
+                    f"{m.aen_a.shape[1]} AEN inputs, agent 0 has {teacher.aen_a.shape[1]}"
+                )
+            m.aen_a, m.aen_b, m.aen_c = teacher.aen_a, teacher.aen_b, teacher.aen_c
+        self._prev: tuple[float, float] | None = None
+
+    def on_episode_start(self, obs: Any, info: dict[str, Any]) -> None:
+        super().on_episode_start(obs, info)
+        self._prev = None
+
+    def observe(
+        self,
+        obs: Any,
+        action: Any,
+        reward: float,
+        next_obs: Any,
+        terminated: bool,
+        truncated: bool,
+        info: dict[str, Any],
+    ) -> None:
+        k = self._step[0]
+        winner = self.members[k]
+        t = winner._t  # the winner's step: shared v[t,t], applied F', SAM draw
+        sigma = winner._sigma()  # σ of this step's SAM (r̂[t−1] is not yet replaced)
+        recommended = [(j, *m._asn(m.inputs(obs))) for j, m in enumerate(self.members) if j != k]
+        winner.observe(obs, action, reward, next_obs, terminated, truncated, info)
+        r_hat = winner._r_hat  # the shared critic's r̂ of this transition
+        v, F = t["v"], t["F"]
+        sign = (
+            0.0 if self._prev is None else float(np.sign((v - self._prev[0]) * (F - self._prev[1])))
+        )
+        if self.config.dv_dF == "none":
+            sign = 1.0
+        self._prev = (v, F)
+        c = self.config.hypothetical_clip
+        if r_hat * sign != 0.0:
+            for j, F_j, dF_j in recommended:
+                s_j = min(max((F - F_j) / sigma, -c), c)
+                self.members[j]._update_asn(r_hat * s_j * sign, dF_j)
+        self._learn_fq(next_obs, terminated, truncated, info)
+
+
+def _child_seed(seed: int, k: int) -> int:
+    """Member k's seed, from the society's seed."""
+    return int(np.random.SeedSequence([int(seed), 0x6A1C, k]).generate_state(1)[0])
+
+
+def _structure_key(rb: RuleBase) -> tuple[Any, ...]:
+    """What must be equal for two rulebases to be evaluated as one population (no parameters)."""
+
+    def bare(v: Variable) -> Variable:
+        return dataclasses.replace(
+            v, terms=tuple(dataclasses.replace(t, params=()) for t in v.terms)
+        )
+
+    return (
+        tuple(bare(v) for v in rb.inputs),
+        tuple(bare(v) for v in rb.outputs),
+        rb.rules,
+        rb.operators,
+    )
