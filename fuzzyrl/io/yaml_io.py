@@ -267,15 +267,20 @@ class _Reader:
         node: Any = self.doc
         line, col = node.lc.line, node.lc.col
         for step in path:
-            if isinstance(node, CommentedMap) and step in node:
-                value = node[step]
-                line, col = (
-                    node.lc.key(step) if isinstance(value, CommentedMap) else node.lc.value(step)
-                )
-            elif isinstance(node, CommentedSeq) and isinstance(step, int) and step < len(node):
-                value = node[step]
-                line, col = node.lc.item(step)
-            else:
+            try:
+                if isinstance(node, CommentedMap) and step in node:
+                    value = node[step]
+                    line, col = (
+                        node.lc.key(step)
+                        if isinstance(value, CommentedMap)
+                        else node.lc.value(step)
+                    )
+                elif isinstance(node, CommentedSeq) and isinstance(step, int) and step < len(node):
+                    value = node[step]
+                    line, col = node.lc.item(step)
+                else:
+                    break
+            except KeyError:  # a node added after loading has no position: keep its parent's
                 break
             node = value
         if offset is not None and isinstance(node, str):
