@@ -108,6 +108,25 @@ def validate(args: argparse.Namespace) -> int:
     return status
 
 
+# -- plot ---------------------------------------------------------------------------------------
+def _plot_arguments(parser: argparse.ArgumentParser) -> None:
+    from fuzzyrl.plot import plot_arguments
+
+    plot_arguments(parser)
+
+
+@command(
+    "plot",
+    "draw a rulebase as a PNG: its terms, control surface, or rule activity for --input",
+    _plot_arguments,
+)
+def plot(args: argparse.Namespace) -> int:
+    """Write the figure ``--kind`` (or ``--input``) asks for to ``--out``."""
+    from fuzzyrl.plot import plot_command
+
+    return plot_command(args)
+
+
 # -- sweep --------------------------------------------------------------------------------------
 def _positive_int(text: str) -> int:
     value = int(text)
