@@ -193,7 +193,10 @@ class GARICQ(Agent):
         self._groups = list(groups.values())
         for g in self._groups:
             g.fq = np.full((len(g.members), g.fis.n_rules), cfg.fq_init)
-        self._slot = {k: (g, j) for g in self._groups for j, k in enumerate(g.members)}
+        #: agent → (its structure's index, its row there)
+        self._slot = {
+            k: (i, j) for i, g in enumerate(self._groups) for j, k in enumerate(g.members)
+        }
         self.wins = np.zeros(len(self.members), dtype=np.int64)
         self._episode_wins = np.zeros(len(self.members), dtype=np.int64)
         self._alpha: list[Array] | None = None
@@ -207,8 +210,8 @@ class GARICQ(Agent):
 
     def fq(self, k: int) -> Array:
         """Agent k's rule values fq_ik (a view: writing it changes the agent)."""
-        g, j = self._slot[k]
-        return g.fq[j]
+        i, j = self._slot[k]
+        return self._groups[i].fq[j]
 
     # -- values and selection -------------------------------------------------------------------
     def temperature(self) -> float:
@@ -217,27 +220,33 @@ class GARICQ(Agent):
         return max(cfg.temperature_min, cfg.temperature * cfg.temperature_decay**self.num_timesteps)
 
     def strengths(self, obs: Any) -> list[Array]:
-        """Every agent's rule strengths α_k at ``obs`` (one engine call a rulebase structure)."""
-        out: list[Array] = [None] * self.K  # type: ignore[list-item]
+        """Rule strengths at ``obs``: one ``[n_members, n_rules]`` matrix a rulebase structure
+        (rows: the structure's members), from one engine call each."""
+        out = []
         for g in self._groups:
-            x = self.members[g.members[0]].inputs(obs)
+            first = self.members[g.members[0]]
+            x = first.inputs(obs)
             if len(g.members) == 1:
-                out[g.members[0]] = g.fis.strengths(x)
-                continue
-            P = np.stack([self.members[k].fis.params for k in g.members])
-            W = g.fis.strengths(np.broadcast_to(x, (len(g.members), x.size)), params=P)
-            for j, k in enumerate(g.members):
-                out[k] = W[j]
+                out.append(first.fis.strengths(x[None, :]))
+            else:
+                P = np.stack([self.members[k].fis.params for k in g.members])
+                out.append(g.fis.strengths(np.broadcast_to(x, (len(g.members), x.size)), params=P))
         return out
 
     def values(self, alpha: Sequence[Array]) -> Array:
-        """FQ_k = Σ_i fq_ik α_ik / Σ_i α_ik of every agent (0 where no rule of k fires)."""
+        """FQ_k = Σ_i fq_ik α_ik / Σ_i α_ik of every agent (0 where no rule of k fires);
+        ``alpha`` as :meth:`strengths` gives it."""
         FQ = np.zeros(self.K)
-        for k, a in enumerate(alpha):
-            s = a.sum()
-            if s > 0.0:
-                FQ[k] = float(self.fq(k) @ a) / s
+        for g, W in zip(self._groups, alpha, strict=True):
+            s = W.sum(axis=1)
+            num = (W * g.fq).sum(axis=1)
+            FQ[g.members] = np.divide(num, s, out=np.zeros_like(num), where=s > 0.0)
         return FQ
+
+    def _alpha_of(self, alpha: Sequence[Array], k: int) -> Array:
+        """Agent k's rule strengths out of :meth:`strengths`'s matrices."""
+        i, j = self._slot[k]
+        return alpha[i][j]
 
     def _draw(self, FQ: Array) -> int:
         z = (FQ - FQ.max()) / self.temperature()
@@ -260,7 +269,7 @@ class GARICQ(Agent):
         self._winner = k
         self.wins[k] += 1
         self._episode_wins[k] += 1
-        self._step = (k, alpha[k], float(FQ[k]))
+        self._step = (k, self._alpha_of(alpha, k), float(FQ[k]))
         return winner.act(obs)
 
     def observe(
