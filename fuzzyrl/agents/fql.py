@@ -22,8 +22,9 @@ Candidates and actions
 ----------------------
 The rulebase has one output variable; its terms are the candidate actions shared by every rule
 (``a[i, j]`` = the centre of term ``j``, in file order), so a rule's written consequent only
-names where :meth:`FQL.rulebase` starts from. For a ``Box`` action space (one dimension) the
-weighted sum above is applied, clipped to the space. For a ``Discrete(n)`` action space the output
+names where :meth:`FQL.rulebase` starts from. For a one-dimensional
+``Box`` action space the weighted sum above is applied, clipped to the space. For a
+``Discrete(n)`` action space the output
 has ``n`` terms (term ``j`` is action ``j``) and the weighted sum of the chosen candidates' one-hot
 vectors is a vote ``Σ_i ŵ_i [k_i = a]``; the action is its argmax (ours: for two actions this is
 the weighted sum of ``a ∈ {0, 1}`` rounded, the usual reading of FQL with binary actions).
