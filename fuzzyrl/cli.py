@@ -166,6 +166,44 @@ def sweep(args: argparse.Namespace) -> int:
     return sweep_command(args.file, args.backend, args.address, args.workers)
 
 
+# -- train / evaluate ---------------------------------------------------------------------------
+def _train_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", metavar="EXPERIMENT.yaml", help="the experiment file")
+    parser.add_argument("--out", metavar="DIR", help="run folder (default: the file's 'out')")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+@command(
+    "train", "train an agent as an experiment file describes; writes a run folder", _train_arguments
+)
+def train(args: argparse.Namespace) -> int:
+    """Run every seed of the experiment and print a one-line summary."""
+    from fuzzyrl.train.experiment import train_command
+
+    return train_command(args.file, args.out, progress_bar=not args.no_progress)
+
+
+def _evaluate_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("run_dir", metavar="RUN_DIR", help="a run folder written by 'train'")
+    parser.add_argument(
+        "--episodes", type=_positive_int, default=3, metavar="N", help="episodes a seed (3)"
+    )
+    parser.add_argument(
+        "--max-steps", type=_positive_int, metavar="N", help="cut episodes at N steps"
+    )
+    parser.add_argument(
+        "--stochastic", action="store_true", help="explore (default: deterministic policy)"
+    )
+
+
+@command("evaluate", "run the trained agents of a run folder without learning", _evaluate_arguments)
+def evaluate(args: argparse.Namespace) -> int:
+    """Evaluate each seed's final agent and print its mean return and episode length."""
+    from fuzzyrl.train.experiment import evaluate_command
+
+    return evaluate_command(args.run_dir, args.episodes, args.max_steps, not args.stochastic)
+
+
 # -- the program --------------------------------------------------------------------------------
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every registered subcommand."""

@@ -55,11 +55,11 @@ Speed
     generic path; a test checks they agree).
 
 Detuning and trials to success
-    :func:`detune` multiplies each consequent label's centre and spreads by factors drawn from the
-    seed (an experiment starts from a base that fails quickly). *Trials to success*
-    (:func:`trials_to_success`): the number of failed trials before the first trial that is
-    balanced up to the horizon (the env truncates it) — 0 when the first trial succeeds, None
-    when no trial within the budget succeeds.
+    :func:`detune` shrinks the consequent labels (centres and spreads) by factors drawn from the
+    seed, so that an experiment starts from a base that fails within 100 steps [ours].
+    *Trials to success* (:func:`trials_to_success`): the number of failed trials before the
+    first trial that is balanced up to the horizon (the env truncates it) — 0 when the first
+    trial succeeds, None when no trial within the budget succeeds.
 """
 
 from __future__ import annotations
@@ -92,9 +92,19 @@ class GARICConfig(AgentConfig):
     init_scale: float = 0.1  #: AEN initial weights uniform on ±init_scale [ours]
     eta: float = 1.0  #: ASN rate of the consequent labels [ours]
     eta_antecedent: float = 0.01  #: ASN rate of the antecedent labels [ours]
+    #: correlation ρ of successive SAM perturbations, s_t = ρ s_{t−1} + √(1−ρ²) ε_t (0: the
+    #: paper's independent draws) [ours]
+    sam_correlation: float = 0.0
     sigma_scale: float = 1.0  #: SAM σ = sigma_scale · exp(−r̂), newtons [scale: ours]
     dv_dF: str = "sign"  #: "sign" of the estimated ∂v/∂F (spec's rule) or "none" (ablation)
+    #: decay λ of an eligibility trace of the ASN update (0: the paper's rule) [ours]
+    trace: float = 0.0
+    #: decay λ of eligibility traces of the AEN updates (TD(λ); 0: the paper's TD(0)) [ours]
+    aen_trace: float = 0.0
     use_aen: bool = True  #: False: r̂ = r, no critic (ablation)
+    #: AEN inputs: "state" (the rulebase's inputs scaled to [-1, 1]) or "memberships" (the
+    #: ASN's layer-2 label memberships) [ours]
+    aen_inputs: str = "state"
     learn_consequents: bool = True
     learn_antecedents: bool = True
     min_spread: float = 0.001  #: smallest label spread, × the variable's range width [ours]
@@ -102,6 +112,10 @@ class GARICConfig(AgentConfig):
     def __post_init__(self) -> None:
         if self.dv_dF not in ("sign", "none"):
             raise ValueError(f"dv_dF must be 'sign' or 'none', got {self.dv_dF!r}")
+        if self.aen_inputs not in ("state", "memberships", "strengths"):
+            raise ValueError(
+                f"aen_inputs must be 'state', 'memberships' or 'strengths', got {self.aen_inputs!r}"
+            )
         if self.hidden < 1:
             raise ValueError(f"hidden must be at least 1, got {self.hidden}")
 
@@ -124,7 +138,9 @@ class GARIC(Agent):
         # AEN on inputs scaled to [-1, 1] by the rulebase ranges, plus a bias input
         self._mid = 0.5 * (fis.lo + fis.hi)
         self._half = 0.5 * (fis.hi - fis.lo)
-        n = fis.n_inputs + 1
+        n = {"state": fis.n_inputs, "memberships": fis.n_terms, "strengths": fis.n_rules}[
+            cfg.aen_inputs
+        ] + 1
         s = cfg.init_scale
         self.aen_a = self.rng.uniform(-s, s, (cfg.hidden, n))
         self.aen_b = self.rng.uniform(-s, s, n)
@@ -136,8 +152,19 @@ class GARIC(Agent):
 
     # -- networks -------------------------------------------------------------------------------
     def _aen_input(self, x: Array) -> Array:
-        u = np.empty(x.size + 1)
-        u[:-1] = (x - self._mid) / self._half
+        kind = self.config.aen_inputs
+        if kind != "state":
+            if self._kernel is not None:
+                mu, w = self._kernel.features(x)
+            else:
+                ev = self.fis.evaluate(x[None, :])
+                mu, w = ev.memberships[0], ev.strengths[0]
+            f = w if kind == "strengths" else mu
+            u = np.empty(f.size + 1)
+            u[:-1] = f
+        else:
+            u = np.empty(x.size + 1)
+            u[:-1] = (x - self._mid) / self._half
         u[-1] = 1.0
         return u
 
@@ -155,13 +182,21 @@ class GARIC(Agent):
         return float(g.outputs[0, 0]), g.d_params[0, 0]
 
     def _sigma(self) -> float:
-        return self.config.sigma_scale * float(np.exp(-self._r_hat))
+        # exp(−r̂) with r̂ ≥ −3: σ at most e³ ≈ 20 × sigma_scale [the bound: ours]
+        return self.config.sigma_scale * float(np.exp(-max(self._r_hat, -3.0)))
 
     def _reset_trial(self) -> None:
         self._r_hat = 0.0  # r̂ = 0 at the start of a trial [paper]
+        self._s = 0.0
         self._prev_v: float | None = None
         self._prev_F: float | None = None
         self._t: dict[str, Any] = {}
+        self._trace = np.zeros(self.fis.params.size)
+        self._aen_traces = (
+            np.zeros_like(self.aen_b),
+            np.zeros_like(self.aen_c),
+            np.zeros_like(self.aen_a),
+        )
 
     # -- hooks ----------------------------------------------------------------------------------
     def on_episode_start(self, obs: Any, info: dict[str, Any]) -> None:
@@ -172,7 +207,11 @@ class GARIC(Agent):
         x = self.inputs(obs)
         F, dF = self._asn(x)
         sigma = self._sigma()
+        rho = self.config.sam_correlation
         s = float(self.rng.standard_normal())
+        if rho > 0.0:
+            s = rho * self._s + (1.0 - rho * rho) ** 0.5 * s
+        self._s = s
         F_applied = F + sigma * s
         u = self._aen_input(x)
         y = self._hidden(u)
@@ -204,15 +243,27 @@ class GARIC(Agent):
         else:
             u1 = self._aen_input(self.inputs(next_obs))
             r_hat = r + cfg.gamma * self._value(u1, self._hidden(u1)) - v_tt
-        if cfg.use_aen and r_hat != 0.0:
+        if cfg.use_aen:
             y = t["y"]
-            grad_h = (cfg.beta_h * r_hat) * y * (1.0 - y) * np.sign(self.aen_c)
-            self.aen_b += (cfg.beta * r_hat) * t["u"]
-            self.aen_c += (cfg.beta * r_hat) * y
-            self.aen_a += np.outer(grad_h, t["u"])
-        gain = r_hat * t["s"] * self._dv_dF_sign(v_tt, t["F"])
-        if gain != 0.0:
-            self._update_asn(gain, t["dF"])
+            eb, ec, ea = t["u"], y, np.outer(y * (1.0 - y) * np.sign(self.aen_c), t["u"])
+            if cfg.aen_trace > 0.0:
+                lam = cfg.aen_trace
+                for trace, e in zip(self._aen_traces, (eb, ec, ea), strict=True):
+                    trace *= lam
+                    trace += e
+                eb, ec, ea = self._aen_traces
+            if r_hat != 0.0:
+                self.aen_b += (cfg.beta * r_hat) * eb
+                self.aen_c += (cfg.beta * r_hat) * ec
+                self.aen_a += (cfg.beta_h * r_hat) * ea
+        direction = t["s"] * self._dv_dF_sign(v_tt, t["F"])
+        if cfg.trace > 0.0:
+            self._trace *= cfg.trace
+            self._trace += (1.0 - cfg.trace) * direction * t["dF"]
+            if r_hat != 0.0:
+                self._update_asn(r_hat, self._trace)
+        elif r_hat * direction != 0.0:
+            self._update_asn(r_hat * direction, t["dF"])
         self._prev_v, self._prev_F = v_tt, t["F"]
         self._r_hat = r_hat
         self._stats.add(r_hat, self._sigma())
@@ -228,14 +279,13 @@ class GARIC(Agent):
         """One step ``Δp = rate · gain · ∂F/∂p``, in centre/spread form for triangles."""
         params = self.fis.params
         for group in self._groups:
-            step = (gain * group.rate) * dF[group.slice]
             if group.triangles:
                 P = params[group.slice].reshape(-1, 3)
-                P += step.reshape(-1, 3) @ _CENTRE_SPREAD
+                P += (dF[group.slice].reshape(-1, 3) @ _CENTRE_SPREAD) * (gain * group.rate)
                 np.minimum(P[:, 0], P[:, 1] - group.min_spread, out=P[:, 0])
                 np.maximum(P[:, 2], P[:, 1] + group.min_spread, out=P[:, 2])
             else:
-                params[group.slice] += step
+                params[group.slice] += (gain * group.rate) * dF[group.slice]
 
     def on_episode_end(self, terminated: bool, truncated: bool, info: dict[str, Any]) -> None:
         self._reset_trial()
@@ -286,61 +336,78 @@ class _Group:
     """A run of parameters updated together: one family block of input or output terms."""
 
     slice: slice
-    rate: float
+    rate: Array  #: [n_terms, 1] (triangles) or [n_params]
     triangles: bool
     min_spread: Array  #: [n_terms] (triangles only)
 
 
 def _update_groups(fis: CompiledFIS, cfg: GARICConfig) -> list[_Group]:
-    """The parameter blocks the ASN learns, with their rates and smallest spreads."""
+    """The parameter blocks the ASN learns, with their rates and smallest spreads.
+
+    Rates are per term: ``rate · W_p² / W_F`` with W_p the width of the term's variable and W_F
+    that of the output — the step ``Δp̃ = rate · gain · ∂F̃/∂p̃`` taken in coordinates where every
+    variable's range has width 1 (p̃ = p / W_p, F̃ = F / W_F) [ours].
+    """
     groups = []
-    widths = {
-        v.name: v.range[1] - v.range[0] for v in (*fis.rulebase.inputs, *fis.rulebase.outputs)
-    }
+    rb = fis.rulebase
+    widths = {v.name: float(v.range[1] - v.range[0]) for v in (*rb.inputs, *rb.outputs)}
+    w_out = widths[rb.outputs[0].name]
     blocks = [(b, cfg.eta_antecedent, cfg.learn_antecedents) for b in fis.blocks]
     for o in fis.outputs:
         blocks += [(b, cfg.eta, cfg.learn_consequents) for b in o.blocks]
     for block, rate, learn in blocks:
         if not learn or rate == 0.0:
             continue
-        names = fis.param_names[block.param_slice][:: block.p]
-        spread = np.array([cfg.min_spread * widths[n.split(".")[0]] for n in names])
-        groups.append(_Group(block.param_slice, rate, block.family.shape == "triangle", spread))
+        width = np.array(
+            [widths[n.split(".")[0]] for n in fis.param_names[block.param_slice][:: block.p]]
+        )
+        triangles = block.family.shape == "triangle"
+        rates = rate * width**2 / w_out
+        groups.append(
+            _Group(
+                block.param_slice,
+                rates[:, None] if triangles else np.repeat(rates, block.p),
+                triangles,
+                cfg.min_spread * width,
+            )
+        )
     return groups
 
 
 class _TriangleLMOMKernel:
     """F and ∂F/∂params of one state for triangle labels, softmin/min and LMOM (see module doc).
 
-    Works on views of the engine's parameter vector, so it sees every in-place update.
+    Works on views of the engine's parameter vector, so it sees every in-place update. Unused
+    antecedent slots read a sentinel membership of 1000: its softmin weight e^{-1000 k} is 0 and
+    ``min`` never picks it, the same numbers as the engine's mask.
     """
 
     def __init__(self, fis: CompiledFIS):
-        self.fis = fis
         block = fis.blocks[0]
         out = fis.outputs[0]
         oblock = out.blocks[0]
-        self.P_in = block.params(fis.params)  # [n_t, 3] view
-        self.P_out = oblock.params(fis.params)  # [n_o, 3] view
+        P_in = block.params(fis.params)  # [n_t, 3] views into fis.params
+        self.P_out = oblock.params(fis.params)
+        self.a, self.b, self.c = P_in[:, 0], P_in[:, 1], P_in[:, 2]
         self.in_slice = block.param_slice
         self.out_slice = oblock.param_slice
         self.vars = fis._block_vars[0]
-        self.lo, self.hi = fis.lo, fis.hi
+        self.lo, self.hi = fis.lo[self.vars], fis.hi[self.vars]
         self.n_terms = fis.n_terms
         self.ant_idx = fis.ant_idx
-        self.used = fis.used.astype(float)
         self.weights = fis.weights
         self.softmin = fis.conjunction == "softmin"
         self.k = fis.softmin_k
+        self.ones = np.ones(fis.n_slots)
         self.scatter = fis._scatter  # [R*S, n_t]
         R = fis.n_rules
+        self.rows = np.arange(R)
         self.cterm = np.empty(R, dtype=np.intp)  # consequent term (block position) of each rule
         self.cterm[out.rules] = out.cterm
         self.onehot = np.zeros((oblock.n, R))  # term × rule
-        self.onehot[self.cterm, np.arange(R)] = 1.0
+        self.onehot[self.cterm, self.rows] = 1.0
         self.default = out.default
-        self.grad = np.zeros(fis.params.size)
-        self._me = np.ones(self.n_terms + 1)
+        self.n_params = fis.params.size
 
     @classmethod
     def build(cls, fis: CompiledFIS) -> _TriangleLMOMKernel | None:
@@ -359,78 +426,86 @@ class _TriangleLMOMKernel:
                 return None
         return cls(fis)
 
-    def __call__(self, x: Array) -> tuple[float, Array]:
-        x = np.minimum(np.maximum(x, self.lo), self.hi)[self.vars]
-        P = self.P_in
-        a, b, c = P[:, 0], P[:, 1], P[:, 2]
+    def _forward(self, x: Array) -> tuple[Array, ...]:
+        """Memberships and rule strengths: (x of each term, 1/(b−a), 1/(c−b), μ, G, e, Σe, w)."""
+        x = np.minimum(np.maximum(x[self.vars], self.lo), self.hi)
+        a, b, c = self.a, self.b, self.c
         il = 1.0 / (b - a)
         ir = 1.0 / (c - b)
-        me = self._me
-        mu = me[:-1]
-        np.clip(np.minimum((x - a) * il, (c - x) * ir), 0.0, 1.0, out=mu)
+        me = np.full(self.n_terms + 1, 1000.0)
+        np.maximum(np.minimum((x - a) * il, (c - x) * ir), 0.0, out=me[:-1])
         G = me[self.ant_idx]  # [R, S]
         if self.softmin:
-            e = np.exp(-self.k * G) * self.used
-            se = e.sum(axis=1)
-            w_raw = (G * e).sum(axis=1) / se
-            J = e * (1.0 - self.k * (G - w_raw[:, None])) / se[:, None]
+            e = np.exp(G * -self.k)
+            se = e @ self.ones
+            w_raw = ((G * e) @ self.ones) / se
         else:
+            e = se = None
             w_raw = G.min(axis=1)
-            J = np.zeros_like(G)
-            J[np.arange(len(G)), G.argmin(axis=1)] = 1.0
+        return x, il, ir, me[:-1], G, e, se, w_raw
+
+    def features(self, x: Array) -> tuple[Array, Array]:
+        """Memberships [n_terms] and rule strengths [n_rules] of one state."""
+        *_, mu, _, _, _, w_raw = self._forward(x)
+        return mu, w_raw * self.weights
+
+    def __call__(self, x: Array) -> tuple[float, Array]:
+        x, il, ir, _, G, e, se, w_raw = self._forward(x)
         w = w_raw * self.weights
         Q = self.P_out[self.cterm]  # [R, 3]
         half = 0.5 * (2.0 * Q[:, 1] - Q[:, 0] - Q[:, 2])
         z = 0.5 * (Q[:, 0] + Q[:, 2]) + w * half
         S = w.sum()
-        grad = self.grad
+        grad = np.zeros(self.n_params)
         if S <= 0.0:
-            grad[:] = 0.0
             return self.default, grad
         F = float(w @ z) / S
-        dF_dw = (z - F + w * half) / S
+        dF_dw = (z - F + w * half) * (self.weights / S)
         # consequents: ∂z/∂(a, b, c) = (½(1−w), w, ½(1−w)), times ∂F/∂z = w/S
         dz = np.empty((len(w), 3))
-        dz[:, 0] = dz[:, 2] = 0.5 * (1.0 - w)
-        dz[:, 1] = w
-        grad[self.out_slice] = (self.onehot @ (dz * (w / S)[:, None])).ravel()
+        dz[:, 0] = dz[:, 2] = (0.5 * (1.0 - w)) * (w / S)
+        dz[:, 1] = w * w / S
+        grad[self.out_slice] = (self.onehot @ dz).ravel()
         # antecedents: ∂F/∂μ_t = Σ_slots ∂F/∂w_r ∂w_r/∂G_rs, then ∂μ/∂(a, b, c)
-        dF_dmu = ((dF_dw * self.weights)[:, None] * J * self.used).ravel() @ self.scatter
-        left = (x > a) & (x < b)
-        right = (x >= b) & (x < c)
-        dmu = np.zeros((len(x), 3))
-        dmu[:, 0] = np.where(left, (x - b) * il * il, 0.0)
-        dmu[:, 1] = np.where(left, -(x - a) * il * il, 0.0) + np.where(
-            right, (c - x) * ir * ir, 0.0
-        )
-        dmu[:, 2] = np.where(right, (x - b) * ir * ir, 0.0)
-        grad[self.in_slice] = (dF_dmu[:, None] * dmu).ravel()
+        if self.softmin:
+            J = e * (1.0 - self.k * (G - w_raw[:, None])) * (dF_dw / se)[:, None]
+        else:
+            J = np.zeros_like(G)
+            J[self.rows, G.argmin(axis=1)] = dF_dw
+        dF_dmu = J.ravel() @ self.scatter
+        a, b, c = self.a, self.b, self.c
+        gl = ((x > a) & (x < b)) * (dF_dmu * il * il)
+        gr = ((x >= b) & (x < c)) * (dF_dmu * ir * ir)
+        dmu = np.empty((len(x), 3))
+        dmu[:, 0] = gl * (x - b)
+        dmu[:, 1] = gr * (c - x) - gl * (x - a)
+        dmu[:, 2] = gr * (x - b)
+        grad[self.in_slice] = dmu.ravel()
         return F, grad
 
 
 def detune(
     rulebase: RuleBase,
     seed: int,
-    low: float = -0.25,
-    high: float = 0.25,
-    outputs: Sequence[str] | None = None,
+    low: float = 0.05,
+    high: float = 0.2,
+    jitter: float = 0.3,
 ) -> RuleBase:
-    """A copy whose consequent labels are scaled by factors drawn from the seed [ours].
+    """A copy whose consequent labels are shrunk by factors drawn from the seed [ours].
 
-    Every term of the output variables (all by default) has its parameters multiplied by its own
-    factor ``u ~ U(low, high)`` (a triangle's centre and spreads scale together; a negative
-    factor mirrors the label, so a base can be made to push the wrong way). The draw comes from
-    ``numpy.random.default_rng([seed, 0xDE7])``: the same seed gives the same base.
+    All output terms' parameters are multiplied by one common factor ``u ~ U(low, high)``
+    times a factor of their own ``1 + jitter · U(−1, 1)``, so the controller keeps the shape of
+    its rules but pushes too weakly (and unevenly) to hold the pole: with the defaults every
+    seed's base fails within 100 steps on the cart-pole (a test checks seeds 0–9). The draws come
+    from ``numpy.random.default_rng([seed, 0xDE7])``: the same seed gives the same base.
     """
     rng = np.random.default_rng([int(seed), 0xDE7])
+    common = float(rng.uniform(low, high))
     changes: dict[tuple[str, str], tuple[float, ...]] = {}
     for var in rulebase.outputs:
-        if outputs is not None and var.name not in outputs:
-            continue
         for term in var.terms:
-            u = float(rng.uniform(low, high))
-            p = tuple(u * v for v in term.params)
-            changes[(var.name, term.name)] = tuple(sorted(p)) if term.shape == "triangle" else p
+            factor = common * (1.0 + jitter * float(rng.uniform(-1.0, 1.0)))
+            changes[(var.name, term.name)] = tuple(factor * v for v in term.params)
     return rulebase.with_term_params(changes)
 
 

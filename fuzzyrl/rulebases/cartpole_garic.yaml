@@ -15,29 +15,29 @@ inputs:
   theta:
     range: [-0.21, 0.21]        # rad; the episode fails beyond ±12° = ±0.2094 rad
     terms:
-      NE1: triangle -0.21 -0.21 0     # negative
+      NE1: triangle -0.42 -0.21 0    # negative
       ZE1: triangle -0.1 0 0.1        # zero
-      PO1: triangle 0 0.21 0.21       # positive
+      PO1: triangle 0 0.21 0.42      # positive
       VS1: triangle -0.02 0 0.02      # very small (about ±1°)
   theta_dot:
     range: [-2, 2]              # rad/s (ours: the pole rarely turns faster while balanced)
     terms:
-      NE2: triangle -2 -2 0
+      NE2: triangle -4 -2 0
       ZE2: triangle -0.5 0 0.5
-      PO2: triangle 0 2 2
+      PO2: triangle 0 2 4
       VS2: triangle -0.1 0 0.1
   x:
     range: [-2.4, 2.4]          # m; the episode fails beyond ±2.4 m
     terms:
-      NE3: triangle -2.4 -2.4 0
-      PO3: triangle 0 2.4 2.4
+      NE3: triangle -4.8 -2.4 0
+      PO3: triangle 0 2.4 4.8
   x_dot:
     range: [-3, 3]              # m/s (ours)
     terms:
-      NE4: triangle -3 -3 0           # negative
+      NE4: triangle -6 -3 0          # negative
       NS4: triangle -1 -0.5 0         # negative small
       PS4: triangle 0 0.5 1           # positive small
-      PO4: triangle 0 3 3             # positive
+      PO4: triangle 0 3 6            # positive
 outputs:
   force:
     range: [-10, 10]            # N; Gymnasium's CartPole pushes with ±10 N

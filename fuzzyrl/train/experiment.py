@@ -1,0 +1,567 @@
+"""Experiment files: what ``fuzzyrl train EXPERIMENT.yaml`` runs, and the run folder it writes.
+
+An experiment file (YAML; every key but ``env``, ``agent`` and ``rulebase`` optional)::
+
+    name: garic-cartpole                   # default: the file's stem
+    env: fuzzyrl/CartPoleContinuous-v0     # a Gymnasium id (the fuzzyrl/* ids are registered)
+    env_kwargs: {max_episode_steps: 100000}
+    agent: garic                           # a name of fuzzyrl.agents.AGENTS
+    rulebase: rulebases/cartpole_garic.yaml   # relative to this file, else a shipped rulebase
+    detune: {low: 0.0, high: 0.2}          # start from a seed-detuned copy (garic.detune)
+    config: {eta: 0.05, observation: [x, x_dot, theta, theta_dot]}   # the agent's config fields
+    seeds: 3                               # a count (0, 1, 2) or a list of seeds
+    max_trials: 50                         # = total_episodes; or total_steps (or both), or
+                                           #   budget: {steps: N, episodes: M}
+    stop: {key: truncated, threshold: 1}   # stop a seed when an episode reaches it
+    checkpoint_every: {episodes: 10}       # or {steps: N}
+    evaluate_every: {episodes: 10, n_episodes: 3, max_steps: 1000}
+    out: runs/garic_cartpole               # relative to the working directory
+
+Errors are collected and raised together as one :class:`~fuzzyrl.errors.RulebaseError`, each
+``file:line:column: message`` with the nearest valid name for a misspelt key, agent or config
+field — exactly as for a bad rulebase (the CLI prints them and exits with status 2).
+
+Run folder (``out``)::
+
+    config.yaml          the experiment file as it ran
+    summary.json         per seed: episodes, steps, seconds, trials to success, last episode
+    learning_curve.png   episode length (or return) per episode, mean ± std over the seeds
+    seed_<s>/metrics.csv one row an episode (fuzzyrl.train.loop.EpisodeRecord)
+    seed_<s>/agent.zip   the agent at the end (Agent.load continues it)
+    seed_<s>/tuned.yaml  the learned rulebase
+    seed_<s>/checkpoints/agent_ep<N>.zip, last.zip
+
+Every file is written atomically (:mod:`fuzzyrl.train.atomic`).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ruamel.yaml.comments import CommentedMap
+
+from fuzzyrl.errors import Problem, RulebaseError, did_you_mean
+from fuzzyrl.fuzzy.model import Location, RuleBase
+
+#: the keys an experiment file may have.
+EXPERIMENT_KEYS = (
+    "name",
+    "description",
+    "env",
+    "env_kwargs",
+    "agent",
+    "rulebase",
+    "detune",
+    "config",
+    "seeds",
+    "total_steps",
+    "total_episodes",
+    "max_trials",
+    "budget",
+    "stop",
+    "checkpoint_every",
+    "evaluate_every",
+    "out",
+)
+_REQUIRED = ("env", "agent", "rulebase")
+_PERIOD_KEYS = ("episodes", "steps")
+_EVAL_KEYS = ("episodes", "steps", "n_episodes", "max_steps")
+
+
+@dataclass
+class Experiment:
+    """A validated experiment file."""
+
+    name: str
+    source: str
+    text: str
+    env: str
+    agent: str
+    rulebase: Path
+    env_kwargs: dict[str, Any] = field(default_factory=dict)
+    detune: dict[str, float] | None = None
+    config: dict[str, Any] = field(default_factory=dict)
+    seeds: list[int] = field(default_factory=lambda: [0])
+    total_steps: int | None = None
+    total_episodes: int | None = None
+    stop: tuple[str, float] | None = None
+    checkpoint_every: dict[str, int] | None = None
+    evaluate_every: dict[str, int] | None = None
+    out: Path = Path("runs")
+
+    def make_env(self) -> Any:
+        """A fresh env of the experiment (the fuzzyrl ids are registered on first use)."""
+        import gymnasium as gym
+
+        import envs  # noqa: F401 - registers the fuzzyrl/* ids
+
+        return gym.make(self.env, **self.env_kwargs)
+
+    def load_rulebase(self) -> RuleBase:
+        from fuzzyrl import load_rulebase
+
+        return load_rulebase(self.rulebase)
+
+
+class _Checker:
+    """Collects located problems while reading the experiment's mapping."""
+
+    def __init__(self, name: str, text: str, doc: Any):
+        from fuzzyrl.io.yaml_io import _Reader
+
+        self.reader = _Reader(name, text, doc)
+        self.problems: list[Problem] = []
+
+    def fail(self, path: tuple[str | int, ...], message: str) -> None:
+        self.problems.append(Problem(self.reader.locate(path), message))
+
+    def keys(self, path: tuple[str, ...], node: Any, allowed: tuple[str, ...], what: str) -> bool:
+        if not isinstance(node, dict):
+            self.fail(path, f"{what} must be a mapping, got {_type_name(node)}")
+            return False
+        for key in node:
+            if key not in allowed:
+                self.fail(
+                    (*path, key), f"unknown key '{key}' in {what}" + did_you_mean(key, allowed)
+                )
+        return True
+
+    def integer(self, path: tuple[str, ...], value: Any, minimum: int = 1) -> int | None:
+        if isinstance(value, bool) or not isinstance(value, int) or value < minimum:
+            self.fail(path, f"'{path[-1]}' must be an integer ≥ {minimum}, got {value!r}")
+            return None
+        return int(value)
+
+
+def _type_name(value: Any) -> str:
+    from fuzzyrl.io.yaml_io import _type_name as name
+
+    return name(value)
+
+
+def load_experiment(
+    path: str | os.PathLike[str], overrides: Mapping[str, Any] | None = None
+) -> Experiment:
+    """Read and check an experiment file.
+
+    ``overrides`` maps dotted keys (``"config.eta"``) to values set before checking (a sweep's
+    points); a problem with an overridden value is located at the key it replaces (or its
+    nearest parent).
+
+    Raises
+    ------
+    RulebaseError
+        Every problem found, located (file, line, column).
+    OSError
+        If the file cannot be read.
+    """
+    from ruamel.yaml.error import MarkedYAMLError
+
+    from fuzzyrl.io.yaml_io import _read_text, _scan, _yaml, _yaml_error
+
+    name = os.fspath(path)
+    text = _read_text(path, name)
+    try:
+        problems = _scan(text, name)
+        if problems:
+            raise RulebaseError(problems)
+        doc = _yaml().load(text)
+    except MarkedYAMLError as err:
+        raise RulebaseError(_yaml_error(err, name)) from None
+    top = Location(name, 1, 1)
+    if not isinstance(doc, dict):
+        raise RulebaseError(
+            Problem(top, f"expected an experiment: a mapping with keys {', '.join(_REQUIRED)}, ...")
+        )
+    for dotted, value in (overrides or {}).items():
+        _override(doc, dotted.split("."), value)
+    chk = _Checker(name, text, doc)
+    chk.keys((), doc, EXPERIMENT_KEYS, "the experiment")
+    for key in _REQUIRED:
+        if key not in doc:
+            chk.problems.append(Problem(top, f"missing required key '{key}'"))
+        elif not isinstance(doc[key], str):
+            chk.fail((key,), f"'{key}' must be a string, got {_type_name(doc[key])}")
+    exp = Experiment(
+        name=str(doc.get("name", Path(name).stem)),
+        source=name,
+        text=text,
+        env=str(doc.get("env", "")),
+        agent=str(doc.get("agent", "")),
+        rulebase=Path(),
+    )
+    _read_agent(chk, doc, exp)
+    _read_rulebase(chk, doc, exp, Path(name).parent)
+    _read_budget(chk, doc, exp)
+    _read_options(chk, doc, exp)
+    if chk.problems:
+        raise RulebaseError(sorted(chk.problems, key=lambda p: (p.where.line, p.where.column)))
+    return exp
+
+
+def _override(doc: Any, keys: list[str], value: Any) -> None:
+    node = doc
+    for key in keys[:-1]:
+        if not isinstance(node.get(key), dict):
+            node[key] = CommentedMap()
+        node = node[key]
+    node[keys[-1]] = value
+
+
+def _read_agent(chk: _Checker, doc: Any, exp: Experiment) -> None:
+    from fuzzyrl.agents import AGENTS, ConfigError
+
+    if "env" in doc and isinstance(doc["env"], str):
+        import gymnasium as gym
+
+        import envs  # noqa: F401 - registers the fuzzyrl/* ids
+        from fuzzyrl.train.parallel_loop import is_parallel_env
+
+        if doc["env"] not in gym.registry and not is_parallel_env(doc["env"]):
+            chk.fail(
+                ("env",), f"unknown env id '{doc['env']}'" + did_you_mean(doc["env"], gym.registry)
+            )
+    if "env_kwargs" in doc and chk.keys(
+        ("env_kwargs",), doc["env_kwargs"], tuple(doc["env_kwargs"] or ()), "env_kwargs"
+    ):
+        exp.env_kwargs = dict(doc["env_kwargs"])
+    if not isinstance(doc.get("agent"), str):
+        return
+    if exp.agent not in AGENTS:
+        chk.fail(("agent",), f"unknown agent '{exp.agent}'" + did_you_mean(exp.agent, AGENTS))
+        return
+    config = doc.get("config", {})
+    if not chk.keys(("config",), config, tuple(config or ()), "config"):
+        return
+    try:
+        AGENTS[exp.agent].config_class.from_dict(dict(config))
+    except ConfigError as err:
+        chk.fail(("config", err.field), str(err))
+    except (TypeError, ValueError) as err:
+        chk.fail(("config",), str(err))
+    else:
+        exp.config = {k: list(v) if isinstance(v, list) else v for k, v in config.items()}
+
+
+def _read_rulebase(chk: _Checker, doc: Any, exp: Experiment, here: Path) -> None:
+    value = doc.get("rulebase")
+    if not isinstance(value, str):
+        return
+    from fuzzyrl import rulebase_path
+
+    candidate = here / value
+    if candidate.is_file():
+        exp.rulebase = candidate
+        return
+    try:
+        exp.rulebase = Path(rulebase_path(Path(value).name))
+    except FileNotFoundError as err:
+        chk.fail(("rulebase",), f"no rulebase '{value}' next to the experiment file; {err}")
+
+
+def _read_budget(chk: _Checker, doc: Any, exp: Experiment) -> None:
+    given = [k for k in ("total_steps", "total_episodes", "max_trials", "budget") if k in doc]
+    if not given:
+        chk.problems.append(
+            Problem(
+                Location(exp.source, 1, 1),
+                "missing a budget: 'total_steps', 'total_episodes' (or 'max_trials') or "
+                "'budget: {steps: N, episodes: M}'",
+            )
+        )
+    episode_keys = [k for k in given if k in ("total_episodes", "max_trials")]
+    if len(episode_keys) == 2 or ("budget" in given and len(given) > 1):
+        chk.fail((given[-1],), f"give the budget once, not as {' and '.join(given)}")
+        return
+    values: dict[str, Any] = {k: doc[k] for k in given if k != "budget"}
+    where: dict[str, tuple[str, ...]] = {k: (k,) for k in values}
+    if "budget" in given and chk.keys(("budget",), doc["budget"], _PERIOD_KEYS, "budget"):
+        for k, v in doc["budget"].items():
+            key = "total_steps" if k == "steps" else "total_episodes"
+            values[key], where[key] = v, ("budget", k)
+    for key, value in values.items():
+        number = chk.integer(where[key], value)
+        if key == "total_steps":
+            exp.total_steps = number
+        else:
+            exp.total_episodes = number
+    seeds = doc.get("seeds", 1)
+    if isinstance(seeds, list):
+        if not seeds or not all(isinstance(s, int) and not isinstance(s, bool) for s in seeds):
+            chk.fail(("seeds",), f"'seeds' must be a count or a list of integers, got {seeds!r}")
+        else:
+            exp.seeds = [int(s) for s in seeds]
+    else:
+        count = chk.integer(("seeds",), seeds)
+        if count is not None:
+            exp.seeds = list(range(count))
+
+
+def _read_options(chk: _Checker, doc: Any, exp: Experiment) -> None:
+    if "detune" in doc and chk.keys(
+        ("detune",), doc["detune"], ("low", "high", "jitter"), "detune"
+    ):
+        values = {}
+        for key, value in doc["detune"].items():
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                chk.fail(
+                    ("detune", key), f"detune '{key}' must be a number, got {_type_name(value)}"
+                )
+            else:
+                values[key] = float(value)
+        exp.detune = values
+    if "stop" in doc and chk.keys(("stop",), doc["stop"], ("key", "threshold"), "stop"):
+        key = doc["stop"].get("key", "return")
+        threshold = doc["stop"].get("threshold")
+        if key not in ("return", "length", "truncated"):
+            chk.fail(
+                ("stop", "key"),
+                "stop key must be return, length or truncated"
+                + did_you_mean(str(key), ("return", "length", "truncated")),
+            )
+        elif isinstance(threshold, bool) or not isinstance(threshold, int | float):
+            chk.fail(("stop",), f"stop needs a numeric 'threshold', got {threshold!r}")
+        else:
+            exp.stop = (key, float(threshold))
+    for key, allowed in (("checkpoint_every", _PERIOD_KEYS), ("evaluate_every", _EVAL_KEYS)):
+        node = doc.get(key)
+        if node is None or not chk.keys((key,), node, allowed, key):
+            continue
+        period = [k for k in _PERIOD_KEYS if k in node]
+        if len(period) != 1:
+            chk.fail((key,), f"'{key}' needs exactly one of 'episodes' or 'steps'")
+            continue
+        values = {k: chk.integer((key, k), v) for k, v in node.items()}
+        if None not in values.values():
+            setattr(exp, key, values)
+    if "out" in doc:
+        if isinstance(doc["out"], str):
+            exp.out = Path(doc["out"])
+        else:
+            chk.fail(("out",), f"'out' must be a path string, got {_type_name(doc['out'])}")
+    else:
+        exp.out = Path("runs") / exp.name
+
+
+@dataclass
+class SeedResult:
+    """What one seed of an experiment produced."""
+
+    seed: int
+    folder: Path
+    records: list[Any]
+    seconds: float
+    horizon: int | None
+
+    @property
+    def trials_to_success(self) -> int | None:
+        from fuzzyrl.agents.garic import trials_to_success
+
+        return None if self.horizon is None else trials_to_success(self.records, self.horizon)
+
+    def metrics(self) -> dict[str, float]:
+        """Final numbers of the run (NaN where undefined), as a sweep aggregates them."""
+        last = self.records[-1] if self.records else None
+        tts = self.trials_to_success
+        return {
+            "episodes": float(len(self.records)),
+            "steps": float(sum(r.length for r in self.records)),
+            "seconds": self.seconds,
+            "trials_to_success": float("nan") if tts is None else float(tts),
+            "last_length": float("nan") if last is None else float(last.length),
+            "last_return": float("nan") if last is None else last.ret,
+        }
+
+
+def episode_horizon(env: Any) -> int | None:
+    """The step at which ``env`` truncates an episode: its spec's time limit (what
+    ``gym.make(..., max_episode_steps=N)`` sets), else the env's own ``max_episode_steps``."""
+    spec = getattr(env, "spec", None)
+    if spec is not None and spec.max_episode_steps:
+        return int(spec.max_episode_steps)
+    value = getattr(env.unwrapped, "max_episode_steps", None)
+    return None if value is None else int(value)
+
+
+def make_agent(exp: Experiment, seed: int, env: Any) -> Any:
+    """The experiment's agent for one seed, on its (detuned) rulebase."""
+    from fuzzyrl.agents import AGENTS
+    from fuzzyrl.agents.garic import detune
+
+    cls = AGENTS[exp.agent]
+    rb = exp.load_rulebase()
+    if exp.detune is not None:
+        rb = detune(rb, seed, **exp.detune)
+    config = cls.config_class.from_dict(exp.config)
+    return cls(rb, env.observation_space, env.action_space, seed=seed, config=config)
+
+
+def _callbacks(exp: Experiment, folder: Path) -> list[Any]:
+    from fuzzyrl.train.callbacks import (
+        CheckpointCallback,
+        CSVLogger,
+        EvalCallback,
+        StopOnThreshold,
+    )
+
+    callbacks: list[Any] = [CSVLogger(folder / "metrics.csv")]
+    if exp.stop is not None:
+        callbacks.append(StopOnThreshold(exp.stop[1], key=exp.stop[0]))
+    if exp.checkpoint_every is not None:
+        every = exp.checkpoint_every
+        callbacks.append(
+            CheckpointCallback(
+                folder / "checkpoints",
+                every_steps=every.get("steps"),
+                every_episodes=every.get("episodes"),
+            )
+        )
+    if exp.evaluate_every is not None:
+        every = exp.evaluate_every
+        callbacks.append(
+            EvalCallback(
+                exp.make_env(),
+                every_steps=every.get("steps"),
+                every_episodes=every.get("episodes"),
+                n_episodes=every.get("n_episodes", 3),
+                max_steps=every.get("max_steps"),
+                log_path=folder / "eval.csv",
+            )
+        )
+    return callbacks
+
+
+def run_seed(exp: Experiment, seed: int, folder: Path, progress_bar: bool = True) -> SeedResult:
+    """Train one seed into ``folder`` (metrics.csv, agent.zip, tuned.yaml, checkpoints/)."""
+    from fuzzyrl.train.atomic import atomic_write
+    from fuzzyrl.train.loop import run
+
+    folder = Path(folder)
+    env = exp.make_env()
+    try:
+        agent = make_agent(exp, seed, env)
+        start = time.perf_counter()
+        records = run(
+            agent,
+            env,
+            total_steps=exp.total_steps,
+            total_episodes=exp.total_episodes,
+            progress_bar=progress_bar,
+            callbacks=_callbacks(exp, folder),
+            description=f"{exp.name} seed {seed}",
+        )
+        seconds = time.perf_counter() - start
+        agent.save(folder / "agent.zip")
+        atomic_write(folder / "tuned.yaml", agent.rulebase().dump())
+        horizon = episode_horizon(env)
+    finally:
+        env.close()
+    return SeedResult(seed, folder, records, seconds, horizon)
+
+
+def run_experiment(
+    exp: Experiment, seed: int, directory: str | os.PathLike[str], progress_bar: bool = False
+) -> dict[str, float]:
+    """One seed into ``directory``; its final metrics (the sweep runner's entry point)."""
+    return run_seed(exp, seed, Path(directory), progress_bar=progress_bar).metrics()
+
+
+def run_all(
+    exp: Experiment, out: str | os.PathLike[str] | None = None, progress_bar: bool = True
+) -> list[SeedResult]:
+    """Every seed of ``exp`` into the run folder (see the module docstring)."""
+    from fuzzyrl.train.atomic import atomic_write
+    from fuzzyrl.train.curves import plot_learning_curve
+
+    folder = Path(out) if out is not None else exp.out
+    atomic_write(folder / "config.yaml", exp.text)
+    results = [
+        run_seed(exp, seed, folder / f"seed_{seed}", progress_bar=progress_bar)
+        for seed in exp.seeds
+    ]
+    summary = {
+        "name": exp.name,
+        "env": exp.env,
+        "env_kwargs": exp.env_kwargs,
+        "horizon": results[0].horizon if results else None,
+        "seeds": {str(r.seed): r.metrics() for r in results},
+    }
+    atomic_write(folder / "summary.json", json.dumps(summary, indent=1))
+    plot_learning_curve(
+        [[rec.length for rec in r.records] for r in results],
+        folder / "learning_curve.png",
+        title=exp.name,
+    )
+    return results
+
+
+def summary_line(exp: Experiment, results: list[SeedResult], folder: Path) -> str:
+    """One line: trials to success per seed (or the last episode's return), and the folder."""
+    if results and results[0].horizon is not None:
+        tts = [r.trials_to_success for r in results]
+        done = sum(t is not None for t in tts)
+        shown = ", ".join("-" if t is None else str(t) for t in tts)
+        what = (
+            f"trials to success per seed: {shown} ({done}/{len(tts)} seeds balanced "
+            f"{results[0].horizon} steps)"
+        )
+    else:
+        what = "last episode return per seed: " + ", ".join(
+            f"{r.records[-1].ret:.4g}" if r.records else "-" for r in results
+        )
+    return f"{exp.name}: {what}; run folder {folder}"
+
+
+def train_command(path: str, out: str | None = None, progress_bar: bool = True) -> int:
+    """``fuzzyrl train``: load (bad files raise located errors), run, print the summary line."""
+    from fuzzyrl.agents import AGENTS
+    from fuzzyrl.train import parallel_loop
+
+    exp = load_experiment(path)
+    folder = Path(out) if out is not None else exp.out
+    try:
+        if getattr(AGENTS[exp.agent], "parallel", False):  # a PettingZoo team
+            return parallel_loop.train_command(exp, folder, progress_bar=progress_bar)
+        results = run_all(exp, folder, progress_bar=progress_bar)
+    except ValueError as err:  # the agent refuses the rulebase / spaces (e.g. an input missing)
+        print(f"{exp.source}: {err}")
+        return 2
+    print(summary_line(exp, results, folder))
+    return 0
+
+
+def evaluate_command(
+    run_dir: str, episodes: int = 3, max_steps: int | None = None, deterministic: bool = True
+) -> int:
+    """``fuzzyrl evaluate``: every seed's final agent on the run's env, without learning."""
+    import gymnasium as gym
+
+    import envs  # noqa: F401 - registers the fuzzyrl/* ids
+    from fuzzyrl.agents.base import Agent
+    from fuzzyrl.train.loop import evaluate_policy
+
+    folder = Path(run_dir)
+    summary_path = folder / "summary.json"
+    if not summary_path.is_file():
+        print(f"{run_dir}: not a run folder (no summary.json; 'fuzzyrl train' writes one)")
+        return 2
+    summary = json.loads(summary_path.read_text(encoding="utf-8"))
+    env = gym.make(summary["env"], **summary.get("env_kwargs", {}))
+    for seed in summary["seeds"]:
+        agent = Agent.load(folder / f"seed_{seed}" / "agent.zip")
+        returns, lengths = evaluate_policy(
+            agent, env, n_episodes=episodes, max_steps=max_steps, deterministic=deterministic
+        )
+        print(
+            f"seed {seed}: mean return {sum(returns) / len(returns):.6g}, mean length "
+            f"{sum(lengths) / len(lengths):.6g} steps over {episodes} episodes "
+            f"({'deterministic' if deterministic else 'stochastic'})"
+        )
+    env.close()
+    return 0
