@@ -11,17 +11,21 @@ A sweep file names an experiment file and the settings to vary, by dotted key in
     seeds: [0, 1]                       # or n_seeds: 2 (seeds 0..n-1); default: the experiment's
     backend: local                      # or ray
     workers: 2                          # default: the machine's cores
-    out: runs/garic_eta                 # relative to this file; default runs/<this file's stem>
+    out: runs/garic_eta                 # as an experiment's: relative to the working directory;
+                                        # default runs/<this file's stem>
 
 Every (point, seed) pair is a *trial* with a stable id (:func:`trial_id`, a hash of the point
 and the seed) and its own run folder ``OUT/trials/<id>/``, into which the experiment runner
-writes its run; the trial's ``result.json`` (id, point, seed and the run's final metrics) is
-written atomically after everything else, and a trial is finished exactly when that file is
-there. Running the sweep again skips finished trials and starts unfinished ones afresh (their
-folder, half-written by a killed run, is emptied first), so a killed sweep loses nothing that
-had finished and redoes nothing. ``result.json`` also records the SHA-256 of the experiment file
-the trial ran; a rerun warns about finished trials whose experiment file has changed since (it
-keeps their results: delete their folders to redo them).
+writes its run (:func:`fuzzyrl.train.experiment.run_experiment`: the experiment with the
+point's values, for the one seed). The trial's ``result.json`` — id, point, seed, the run's
+final metrics (an undefined one, NaN, as null) and, apart from them (they are the same wherever
+the trial runs, it is not), the wall time — is written atomically after everything else, and a
+trial is finished exactly when that file is there. Running the sweep again skips finished
+trials and starts unfinished ones afresh (their folder, half-written by a killed run, is emptied
+first), so a killed sweep loses nothing that had finished and redoes nothing. ``result.json``
+also records the SHA-256 of the experiment file the trial ran; a rerun warns about finished
+trials whose experiment file has changed since (it keeps their results: delete their folders to
+redo them).
 
 Random points are drawn from ``numpy.random.default_rng(search_seed)`` in the file's parameter
 order, so the same sweep file always gives the same trials.
@@ -235,15 +239,20 @@ def _experiment_keys() -> tuple[str, ...]:
     return tuple(EXPERIMENT_KEYS)
 
 
-def _run_experiment(trial: Trial) -> dict[str, float]:
+def _run_experiment(trial: Trial) -> tuple[dict[str, float], float]:
+    """Run the trial's seed of the experiment, with the point's values, into the trial's folder;
+    returns the run's final metrics and, apart (it differs from run to run), its wall time."""
     from fuzzyrl.train.experiment import run_experiment
 
     experiment = _load_experiment(Path(trial.experiment), trial.point)
-    return dict(run_experiment(experiment, trial.seed, trial.directory, progress_bar=False))
+    metrics = dict(run_experiment(experiment, trial.seed, trial.directory, progress_bar=False))
+    seconds = metrics.pop("seconds", math.nan)
+    return {k: float(v) for k, v in metrics.items()}, float(seconds)
 
 
 def _curve_of(directory: Path) -> tuple[np.ndarray, np.ndarray] | None:
-    """(steps at each episode's end, the episode's return) of a finished run, if it logged them."""
+    """(steps at each episode's end, the episode's return) of a finished run from its
+    ``metrics.csv`` (:class:`~fuzzyrl.train.callbacks.CSVLogger`), if it has one."""
     path = directory / "metrics.csv"
     if not path.exists():
         return None
@@ -280,12 +289,13 @@ def run_trial(trial: Trial) -> dict[str, Any]:
     if directory.exists():
         shutil.rmtree(directory)
     directory.mkdir(parents=True)
-    metrics = _run_experiment(trial)
+    metrics, seconds = _run_experiment(trial)
     result = {
         "id": trial.id,
         "point": trial.point,
         "seed": trial.seed,
-        "metrics": {k: float(v) for k, v in metrics.items()},
+        "metrics": {k: None if math.isnan(v) else v for k, v in metrics.items()},  # JSON null
+        "seconds": seconds,
         "experiment_sha256": file_digest(Path(trial.experiment)),
     }
     atomic_write(trial.result_path, json.dumps(result, indent=1) + "\n")
@@ -439,7 +449,7 @@ def _summary_row(
 ) -> dict[str, Any]:
     row: dict[str, Any] = {**point, "n_seeds": len(per_seed)}
     for m in metrics:
-        values = [s[m] for s in per_seed if m in s and math.isfinite(s[m])]
+        values = [v for s in per_seed if (v := s.get(m)) is not None and math.isfinite(v)]
         row[f"{m}_mean"], row[f"{m}_ci95"] = mean_ci95(values)
     return row
 
@@ -558,7 +568,8 @@ class _SweepReader:
             return options[0]
         return str(value)
 
-    def path(self, key: str, default: str | None) -> Path | None:
+    def path(self, key: str, default: str | None, base: Path) -> Path | None:
+        """The absolute path ``key`` gives, relative to ``base``."""
         value = self.doc.get(key, default)
         if value is None:
             self.fail((), f"missing key '{key}'")
@@ -566,7 +577,7 @@ class _SweepReader:
         if not isinstance(value, str) or not value:
             self.fail((key,), f"{key} must be a path, got {_type_name(value)}")
             return None
-        return (self.base / value).resolve()
+        return (base / value).resolve()
 
     def seeds(self) -> tuple[int, ...] | None:
         """The ``seeds`` list or ``range(n_seeds)``; None: the experiment's."""
@@ -648,7 +659,7 @@ class _SweepReader:
                     self.fail((key,), f"{key} is for search: random")
         elif "samples" not in self.doc:
             self.fail(("search",), "search: random needs samples: (how many points to draw)")
-        experiment = self.path("experiment", None)
+        experiment = self.path("experiment", None, self.base)
         if experiment is not None and not experiment.is_file():
             self.fail(("experiment",), f"experiment file not found: {experiment}")
             experiment = None
@@ -658,7 +669,7 @@ class _SweepReader:
             experiment=experiment or Path(),
             parameters=tuple(self.parameters(search)),
             seeds=self.seeds() or (),
-            out=self.path("out", f"runs/{stem}") or Path(),
+            out=self.path("out", f"runs/{stem}", Path.cwd()) or Path(),
             search=search,
             samples=samples or 0,
             search_seed=search_seed or 0,
