@@ -40,8 +40,6 @@ class Family:
 
     shape: str = ""
     n_params: int = 0
-    #: True where the α-cut midpoint is available (LMOM consequents).
-    has_cut: bool = True
 
     def value(self, x: Array, P: Array) -> Array:
         return self.value_prepared(x, self.prepare(P))
@@ -264,7 +262,6 @@ class Sigmoid(Family):
     """Sigmoid (gain, centre): 1 / (1 + exp(-gain (x - centre)))."""
 
     shape, n_params = "sigmoid", 2
-    has_cut = False
 
     def value(self, x, P):
         return 1.0 / (1.0 + np.exp(-P[..., 0] * (x - P[..., 1])))
@@ -284,6 +281,25 @@ class Sigmoid(Family):
 
     def centre(self, P):
         return P[..., 1].copy()
+
+    def cut_mid(self, P, w, lo, hi):
+        # μ ≥ w beyond the edge e = centre + logit(w)/gain: the cut is [e, hi] for a rising
+        # sigmoid, [lo, e] for a falling one; e is clipped to the range (w → 0 or 1 included).
+        g, c = P[..., 0], P[..., 1]
+        with np.errstate(divide="ignore"):
+            logit = np.log(w) - np.log1p(-w)
+        edge = c + logit / g
+        inside = (edge > lo) & (edge < hi)
+        e = np.clip(edge, lo, hi)
+        rising = g > 0
+        mid = np.where(rising, 0.5 * (e + hi), 0.5 * (lo + e))
+        safe_logit = np.where(inside, logit, 0.0)
+        safe_w = np.where(inside, w, 0.5)
+        d_w = np.where(inside, 0.5 / (g * safe_w * (1.0 - safe_w)), 0.0)
+        dP = np.empty((*w.shape, 2))
+        dP[..., 0] = np.where(inside, -0.5 * safe_logit / (g * g), 0.0)
+        dP[..., 1] = np.where(inside, 0.5, 0.0)
+        return mid, d_w, dP
 
 
 class RightShoulder(Family):
