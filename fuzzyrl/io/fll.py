@@ -1,4 +1,5 @@
-"""An importer of fuzzylite's FLL files (the fuzzylite language) into a :class:`RuleBase`.
+"""An importer of fuzzylite's FLL files (the fuzzylite language) into a :class:`RuleBase`, and
+:func:`dump_fll`, which writes one (what the benchmarks hand to pyfuzzylite).
 
 An FLL file is a sequence of sections — ``Engine:``, ``InputVariable:``, ``OutputVariable:``,
 ``RuleBlock:`` — each followed by indented ``key: value`` lines::
@@ -68,6 +69,7 @@ from fuzzyrl.errors import Problem, RulebaseError, did_you_mean
 from fuzzyrl.fuzzy.model import Location, Operators, Rule, RuleBase, Term, Variable
 from fuzzyrl.fuzzy.validate import problems
 from fuzzyrl.io.rule_grammar import RuleSyntaxError, parse_rule
+from fuzzyrl.io.yaml_io import format_rule
 
 #: FLL term class → (our shape, number of FLL parameters or None for "one an input + 1").
 _TERMS: dict[str, tuple[str, int | None]] = {
@@ -452,3 +454,75 @@ def load_fll(path_or_text: str | os.PathLike[str]) -> RuleBase:
     if found:
         raise RulebaseError(found)
     return rb
+
+
+#: our shape → how FLL writes it (class name, parameter order as indices into ours).
+_FLL_CLASSES: dict[str, tuple[str, tuple[int, ...] | None]] = {
+    "triangle": ("Triangle", (0, 1, 2)),
+    "trapezoid": ("Trapezoid", (0, 1, 2, 3)),
+    "gaussian": ("Gaussian", (0, 1)),
+    "bell": ("Bell", (2, 0, 1)),
+    "sigmoid": ("Sigmoid", (1, 0)),
+    "rshoulder": ("Ramp", (0, 1)),
+    "lshoulder": ("Ramp", (1, 0)),
+    "constant": ("Constant", (0,)),
+    "singleton": ("Constant", (0,)),
+    "linear": ("Linear", None),
+}
+
+
+def _fll_name(table: dict[str, str | None], value: str) -> str:
+    return next(k for k, v in table.items() if v == value)
+
+
+def dump_fll(rb: RuleBase) -> str:
+    """The rulebase as FLL text (the inverse of :func:`load_fll` for what FLL can say).
+
+    A grid defuzzifier is written with ``resolution - 1`` intervals; the ``softmin`` conjunction
+    and the ``lmom`` defuzzifier have no FLL equivalent and raise ``ValueError``; a singleton
+    output term is written as a ``Constant``.
+    """
+    ops = rb.operators
+    if ops.conjunction == "softmin" or ops.defuzzifier == "lmom":
+        raise ValueError("FLL has no softmin conjunction and no local-mean-of-maximum defuzzifier")
+
+    def fmt(x: float) -> str:
+        return repr(float(x))
+
+    def terms(var: Variable) -> list[str]:
+        lines = []
+        for t in var.terms:
+            cls, order = _FLL_CLASSES[t.shape]
+            params = t.params if order is None else [t.params[i] for i in order]
+            lines.append(f"  term: {t.name} {cls} {' '.join(fmt(p) for p in params)}")
+        return lines
+
+    out = [f"Engine: {rb.name}"]
+    if rb.description:
+        out.append(f"  description: {rb.description}")
+    for var in rb.inputs:
+        out += [f"InputVariable: {var.name}", f"  range: {fmt(var.range[0])} {fmt(var.range[1])}"]
+        out += terms(var)
+    defuzz = _fll_name(_DEFUZZIFIERS, ops.defuzzifier)
+    if ops.defuzzifier in ("wavg", "wsum"):
+        defuzz += " TakagiSugeno"
+    else:
+        defuzz += f" {ops.resolution - 1}"
+    for var in rb.outputs:
+        out += [
+            f"OutputVariable: {var.name}",
+            f"  range: {fmt(var.range[0])} {fmt(var.range[1])}",
+            f"  aggregation: {_fll_name(_AGGREGATIONS, ops.aggregation)}",
+            f"  defuzzifier: {defuzz}",
+            f"  default: {'nan' if var.default is None else fmt(var.default)}",
+        ]
+        out += terms(var)
+    out += [
+        "RuleBlock: rules",
+        f"  conjunction: {_fll_name(_CONJUNCTIONS, ops.conjunction)}",
+        f"  disjunction: {_fll_name(_DISJUNCTIONS, ops.disjunction)}",
+        f"  implication: {_fll_name(_IMPLICATIONS, ops.implication)}",
+        "  activation: General",
+    ]
+    out += [f"  rule: {format_rule(r)}" for r in rb.rules]
+    return "\n".join(out) + "\n"

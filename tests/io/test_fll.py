@@ -8,8 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fuzzyrl import RulebaseError, Term, load_rulebase, rulebase_path
-from fuzzyrl.io.fll import load_fll
+from fuzzyrl import Operators, RulebaseError, Term, load_rulebase, rulebase_path
+from fuzzyrl.io.fll import dump_fll, load_fll
 
 DATA = Path(__file__).parent / "data"
 
@@ -132,3 +132,17 @@ def test_every_problem_is_reported_at_once():
     text = BASE.replace("A Triangle 0 5 10", "A Cosine 5 1").replace("T Triangle", "T Spike")
     err = _error(text)
     assert [p.where.line for p in err.problems] == [4, 7]
+
+
+@pytest.mark.parametrize(
+    "name", ["tipping", "cartpole_garic", "power_control_actor", "tileworld_perception"]
+)
+def test_dump_then_load_gives_the_rulebase_back(name: str):
+    rb = load_rulebase(rulebase_path(name))
+    if rb.operators.defuzzifier == "lmom":
+        with pytest.raises(ValueError, match="local-mean-of-maximum"):
+            dump_fll(rb)
+        rb = rb.replace(operators=Operators(defuzzifier="bisector", resolution=57))
+    back = load_fll(dump_fll(rb))
+    assert (back.inputs, back.outputs, back.rules) == (rb.inputs, rb.outputs, rb.rules)
+    assert back.operators == rb.operators
