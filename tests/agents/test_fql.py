@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import gymnasium as gym
 import numpy as np
 import pytest
 from gymnasium import spaces
 
-from fuzzyrl import load_rulebase
+from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents.fql import FQL, FQLConfig
+from fuzzyrl.train.loop import evaluate_policy, run
 
 #: two rules on one input: ŵ = (1 - x, x) on [0, 1]; candidates -1 and +1 (and a middle 0.5)
 TWO_RULES = """
@@ -119,3 +121,30 @@ def test_save_and_load_round_trip(tmp_path):
     loaded = FQL.load(path)
     np.testing.assert_array_equal(loaded.q, agent.q)
     assert loaded.explorer.level == 0.03
+
+
+# -- learning on Gymnasium's classic-control tasks (cheap versions of examples/fql_*.py) ---------
+
+
+def test_fql_balances_cartpole_v1():
+    # the shipped 64-rule grid, two candidate pushes a rule, optimistic start (as the example);
+    # a random policy lasts about 22 steps, the cap is 500
+    env = gym.make("CartPole-v1")
+    rb = load_rulebase(rulebase_path("fql_cartpole"))
+    cfg = FQLConfig(gamma=0.99, learning_rate=0.05, trace_decay=0.9, epsilon=0.0, q_init=100.0)
+    agent = FQL(rb, env.observation_space, env.action_space, seed=3, config=cfg)
+    before, _ = evaluate_policy(agent, env, n_episodes=5)
+    run(agent, env, total_episodes=20, progress_bar=False)
+    after, _ = evaluate_policy(agent, env, n_episodes=5)
+    assert np.mean(before) < 50 and np.mean(after) >= 475
+
+
+def test_fql_solves_mountaincar_continuous():
+    env = gym.make("MountainCarContinuous-v0")
+    rb = load_rulebase(rulebase_path("fql_mountaincar"))
+    cfg = FQLConfig(gamma=0.99, learning_rate=0.1, trace_decay=0.9, epsilon=0.0, q_init=50.0)
+    agent = FQL(rb, env.observation_space, env.action_space, seed=0, config=cfg)
+    run(agent, env, total_episodes=30, progress_bar=False)
+    returns, lengths = evaluate_policy(agent, env, n_episodes=5)
+    assert np.mean(returns) >= 90  # the flag (+100) reached in well under 999 steps
+    assert max(lengths) < 200
