@@ -11,6 +11,7 @@ from fuzzyrl.agents.acfrl import ACFRL
 from fuzzyrl.agents.base import Agent, AgentConfig, ConfigError
 from fuzzyrl.agents.fql import FQL
 from fuzzyrl.agents.garic import GARIC, GARICConfig
+from fuzzyrl.agents.garic_q import GARICQ, MultiGARICQ
 
 #: registry name → agent class.
 AGENTS: dict[str, type[Agent]] = {}
@@ -37,6 +38,8 @@ def agent_class(name: str) -> type[Agent]:
 register_agent(GARIC)
 register_agent(ACFRL)
 register_agent(FQL)
+register_agent(GARICQ)
+register_agent(MultiGARICQ)
 
 __all__ = [
     "AGENTS",
