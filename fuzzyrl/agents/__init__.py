@@ -9,9 +9,11 @@ from __future__ import annotations
 
 from fuzzyrl.agents.acfrl import ACFRL
 from fuzzyrl.agents.base import Agent, AgentConfig, ConfigError
+from fuzzyrl.agents.coevolutionary_prl import CoevolutionaryPRLTeam
 from fuzzyrl.agents.fql import FQL
 from fuzzyrl.agents.garic import GARIC, GARICConfig
 from fuzzyrl.agents.garic_q import GARICQ, MultiGARICQ
+from fuzzyrl.agents.tileworld_agents import MACFRLTeam
 
 #: registry name → agent class.
 AGENTS: dict[str, type[Agent]] = {}
@@ -40,6 +42,8 @@ register_agent(ACFRL)
 register_agent(FQL)
 register_agent(GARICQ)
 register_agent(MultiGARICQ)
+register_agent(MACFRLTeam)  # type: ignore[arg-type]  # a PettingZoo team (parallel_loop)
+register_agent(CoevolutionaryPRLTeam)  # type: ignore[arg-type]  # a PettingZoo team
 
 __all__ = [
     "AGENTS",

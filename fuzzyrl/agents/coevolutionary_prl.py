@@ -36,7 +36,7 @@ own pair of θ.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -94,6 +94,13 @@ class CoevolutionaryPRLTeam:
         :class:`CoevolutionaryPRLConfig`.
     """
 
+    #: registry name (``agent:`` in a multi-agent experiment file, run by
+    #: :func:`fuzzyrl.train.parallel_loop.run_parallel_experiment`).
+    name: ClassVar[str] = "coevolutionary_prl"
+    config_class: ClassVar[type[AgentConfig]] = CoevolutionaryPRLConfig
+    #: a team of a PettingZoo parallel env, not a single Gymnasium agent.
+    parallel: ClassVar[bool] = True
+
     def __init__(
         self,
         agents: list[str],
@@ -118,6 +125,14 @@ class CoevolutionaryPRLTeam:
             for policy, (shipped, _) in POLICIES.items()
         }
         self.explorer = self.config.explorer()
+
+    @classmethod
+    def for_experiment(
+        cls, agents: list[str], rulebase: RuleBase, seed: int, config: CoevolutionaryPRLConfig
+    ) -> CoevolutionaryPRLTeam:
+        """The team of a multi-agent experiment file: its ``rulebase`` is the sensor-allocation
+        one, the motion policy is the shipped ``sensor_motion.yaml``."""
+        return cls(agents, {"sensor": rulebase}, seed=seed, config=config)
 
     def features(self, observations: Observations, policy: str) -> Array:
         """The candidates' features of ``policy`` for every vehicle, ``[N, C, 2]``."""

@@ -40,7 +40,7 @@ reward per test step (see ``examples/prl_tileworld.py``).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -112,6 +112,13 @@ class MACFRLTeam:
         :class:`MACFRLConfig`.
     """
 
+    #: registry name (``agent:`` in a multi-agent experiment file, run by
+    #: :func:`fuzzyrl.train.parallel_loop.run_parallel_experiment`).
+    name: ClassVar[str] = "mac_frl"
+    config_class: ClassVar[type[AgentConfig]] = MACFRLConfig
+    #: a team of a PettingZoo parallel env, not a single Gymnasium agent.
+    parallel: ClassVar[bool] = True
+
     def __init__(
         self,
         agents: list[str],
@@ -131,6 +138,13 @@ class MACFRLTeam:
             rulebase, len(self.agents), self.config.parameter_sharing, self.config, self.rng
         )
         self.explorer = self.config.explorer()
+
+    @classmethod
+    def for_experiment(
+        cls, agents: list[str], rulebase: RuleBase, seed: int, config: MACFRLConfig
+    ) -> MACFRLTeam:
+        """The team of a multi-agent experiment file (its ``rulebase`` is the perception one)."""
+        return cls(agents, rulebase, seed=seed, config=config)
 
     @property
     def learns(self) -> bool:

@@ -13,19 +13,51 @@ tileworld protocol: 1 000 training steps, then 100 test steps). When an episode 
 terminated or truncated) the next call resets the env with
 :func:`~fuzzyrl.train.loop.episode_seed` ``(seed, k, stream)``, so a run depends only on its seed
 (``stream`` 0 for training, 1 for evaluation, as in the single-agent loop).
+
+Multi-agent experiment files
+----------------------------
+``fuzzyrl train EXPERIMENT.yaml`` runs a *team* (an ``agent:`` of :data:`fuzzyrl.agents.AGENTS`
+whose class has ``parallel = True``) on a PettingZoo env named by its module (``env:
+envs.tileworld_v0``, a module with a ``parallel_env(**env_kwargs)`` factory), with the keys of
+:mod:`fuzzyrl.train.experiment` (``rulebase``, ``config``, ``seeds``, ``total_steps``, ``out``)::
+
+    env: envs.tileworld_v0
+    env_kwargs: {radius: 5.0}
+    agent: mac_frl
+    rulebase: tileworld_perception.yaml
+    config: {kind: coordinating}
+    seeds: 20
+    total_steps: 1000                       # training steps
+    evaluate_every: {steps: 1000, max_steps: 100}
+
+``evaluate_every`` tests the greedy team (no learning) every ``steps`` training steps: with
+``max_steps`` only, for that many steps *continuing the current world* (the MAC-FRL protocol);
+with ``n_episodes``, on that many fresh evaluation episodes (``stream`` 1; ``max_steps`` caps
+their length). Run folder: ``config.yaml``; ``summary.json`` (per seed: steps, seconds, the team
+reward per step of training and of the last evaluation); ``learning_curve.png`` (team reward
+per evaluation); ``seed_<s>/eval.csv`` (one row an evaluation) and ``seed_<s>/tuned*.yaml`` (the
+learned rulebases, :meth:`Team.rulebases`).
 """
 
 from __future__ import annotations
 
-from typing import Any, Protocol
+import importlib
+import importlib.util
+import json
+import time
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
 from fuzzyrl.train.loop import episode_seed
 
+if TYPE_CHECKING:  # pragma: no cover
+    from fuzzyrl.train.experiment import Experiment
+
 Observations = dict[str, Any]
 
-__all__ = ["Runner", "Team"]
+__all__ = ["Runner", "Team", "is_parallel_env", "run_parallel_experiment", "train_command"]
 
 
 class Team(Protocol):
@@ -50,6 +82,9 @@ class Team(Protocol):
 
     def predict(self, observations: Observations) -> dict[str, Any]:
         """One action per live agent, without exploration or learning (used when testing)."""
+
+    def rulebases(self) -> Any:
+        """The learned rulebase(s): a list, or a mapping of policy name to a list."""
 
 
 class Runner:
@@ -108,3 +143,126 @@ class Runner:
             self.steps += 1
         self._observations = observations
         return rewards
+
+
+# -- multi-agent experiment files ------------------------------------------------------------------
+def is_parallel_env(name: str) -> bool:
+    """Whether ``name`` is an importable module with a PettingZoo ``parallel_env`` factory."""
+    if not name or "/" in name:
+        return False
+    try:
+        if importlib.util.find_spec(name) is None:
+            return False
+    except (ImportError, ValueError):
+        return False
+    return hasattr(importlib.import_module(name), "parallel_env")
+
+
+def _named_rulebases(team: Team) -> dict[str, Any]:
+    """``{file stem: rulebase}`` of the team's learned rulebases."""
+    learned = team.rulebases()
+    groups = learned.items() if isinstance(learned, dict) else [("", learned)]
+    out = {}
+    for policy, rulebases in groups:
+        for i, rb in enumerate(rulebases):
+            parts = ["tuned", policy, str(i) if len(rulebases) > 1 else ""]
+            out["_".join(p for p in parts if p)] = rb
+    return out
+
+
+def _evaluate(runner: Runner, every: dict[str, int], seed: int) -> float:
+    """Team reward per step of the greedy team, as ``evaluate_every`` describes."""
+    if "n_episodes" in every:
+        fresh = Runner(runner.team, runner.env, seed, stream=1)
+        steps = every["n_episodes"] * runner.env.max_cycles
+    else:
+        fresh, steps = runner, every.get("max_steps", 1)
+    return float(fresh.run(steps, learn=False).sum(axis=1).mean())
+
+
+def run_parallel_experiment(
+    exp: Experiment, out: str | Path | None = None, progress_bar: bool = True
+) -> dict[str, dict[str, float]]:
+    """Every seed of a multi-agent experiment into its run folder; per seed, its final numbers.
+
+    Raises
+    ------
+    ValueError
+        If the agent is not a team or the env not a PettingZoo module (or the reverse).
+    """
+    from fuzzyrl.agents import AGENTS
+    from fuzzyrl.train.atomic import atomic_write
+    from fuzzyrl.train.callbacks import write_csv
+    from fuzzyrl.train.curves import plot_learning_curve
+
+    cls = AGENTS[exp.agent]
+    if not getattr(cls, "parallel", False) or not is_parallel_env(exp.env):
+        raise ValueError(
+            f"agent '{exp.agent}' and env '{exp.env}': a team (mac_frl, coevolutionary_prl) "
+            "runs on a PettingZoo module (envs.tileworld_v0), a single agent on a Gymnasium id"
+        )
+    if exp.total_steps is None:
+        raise ValueError(f"{exp.source}: a multi-agent experiment needs 'total_steps'")
+    folder = Path(out) if out is not None else exp.out
+    atomic_write(folder / "config.yaml", exp.text)
+    module = importlib.import_module(exp.env)
+    period = (exp.evaluate_every or {}).get("steps", exp.total_steps)
+    summary: dict[str, dict[str, float]] = {}
+    curves = []
+    for seed in exp.seeds:
+        env = module.parallel_env(**exp.env_kwargs)
+        config = cls.config_class.from_dict(exp.config)
+        team = cls.for_experiment(env.possible_agents, exp.load_rulebase(), seed, config)
+        runner = Runner(team, env, seed)
+        start = time.perf_counter()
+        rows, trained = [], 0
+        while trained < exp.total_steps:
+            steps = min(period, exp.total_steps - trained)
+            train = float(runner.run(steps, learn=True).sum(axis=1).mean())
+            trained += steps
+            score = _evaluate(runner, exp.evaluate_every, seed) if exp.evaluate_every else np.nan
+            rows.append(
+                {
+                    "train_steps": trained,
+                    "train_reward_per_step": train,
+                    "eval_reward_per_step": float(score),
+                }
+            )
+            if progress_bar:
+                print(f"{exp.name} seed {seed}: {trained} steps, evaluation {score:.4g}")
+        seed_dir = folder / f"seed_{seed}"
+        write_csv(seed_dir / "eval.csv", rows)
+        for stem, rb in _named_rulebases(team).items():
+            atomic_write(seed_dir / f"{stem}.yaml", rb.dump())
+        curves.append([r["eval_reward_per_step"] for r in rows])
+        summary[str(seed)] = {
+            "steps": float(exp.total_steps),
+            "seconds": time.perf_counter() - start,
+            "train_reward_per_step": float(np.mean([r["train_reward_per_step"] for r in rows])),
+            "eval_reward_per_step": rows[-1]["eval_reward_per_step"],
+        }
+    atomic_write(
+        folder / "summary.json",
+        json.dumps({"name": exp.name, "env": exp.env, "seeds": summary}, indent=1),
+    )
+    plot_learning_curve(
+        curves,
+        folder / "learning_curve.png",
+        ylabel="team reward per step (evaluation)",
+        title=exp.name,
+        log_y=False,
+    )
+    return summary
+
+
+def train_command(exp: Experiment, out: str | Path | None, progress_bar: bool = True) -> int:
+    """``fuzzyrl train`` of a multi-agent experiment: run it, print one summary line."""
+    folder = Path(out) if out is not None else exp.out
+    summary = run_parallel_experiment(exp, folder, progress_bar=progress_bar)
+    scores = [s["eval_reward_per_step"] for s in summary.values()]
+    print(
+        f"{exp.name}: team reward per evaluation step, mean over {len(scores)} seeds "
+        f"{np.mean(scores):.4g} (per seed: {', '.join(f'{v:.4g}' for v in scores)}); "
+        f"run folder {folder}"
+    )
+    return 0

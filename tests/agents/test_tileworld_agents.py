@@ -100,3 +100,26 @@ def test_runner_continues_the_episode_then_resets_with_the_next_seed():
     assert env.cycle == 30 and runner.episodes == 1 and not env.agents
     runner.run(1, learn=False)
     assert runner.episodes == 2 and env.cycle == 1
+
+
+def test_fuzzyrl_train_runs_a_multi_agent_experiment(tmp_path):
+    pytest.importorskip("fuzzyrl.train.experiment")
+    from fuzzyrl.cli import main
+
+    experiment = tmp_path / "tileworld.yaml"
+    experiment.write_text(
+        "env: envs.tileworld_v0\n"
+        "env_kwargs: {radius: null, max_cycles: 60}\n"
+        "agent: mac_frl\n"
+        "rulebase: tileworld_perception.yaml\n"
+        "seeds: [4]\n"
+        "total_steps: 50\n"
+        "evaluate_every: {steps: 25, max_steps: 5}\n"
+        f"out: {tmp_path / 'run'}\n"
+    )
+    assert main(["train", str(experiment), "--no-progress"]) == 0
+    rows = (tmp_path / "run" / "seed_4" / "eval.csv").read_text().splitlines()
+    assert rows[0] == "train_steps,train_reward_per_step,eval_reward_per_step"
+    assert [r.split(",")[0] for r in rows[1:]] == ["25", "50"]
+    tuned = (tmp_path / "run" / "seed_4" / "tuned.yaml").read_text()
+    assert "q3: constant 0\n" not in tuned  # the consequents were learned and written back
