@@ -93,10 +93,10 @@ class GARICQConfig(GARICConfig):
     #: member k > 0 scales each consequent label by U(1 − p, 1 + p) (perturbation societies)
     perturbation: float = 0.2
     temperature: float = 0.1  #: Boltzmann temperature T_0 at step 0
-    temperature_decay: float = 0.9999  #: T_t = max(T_min, T_0 · decay^t), t the agent's steps
-    temperature_min: float = 0.01  #: T_min
-    q_beta: float = 0.1  #: β of ΔFQ = β (r + γ V(y) − V(x))
-    q_gamma: float = 0.9  #: γ of the fq values
+    temperature_decay: float = 0.9998  #: T_t = max(T_min, T_0 · decay^t), t the agent's steps
+    temperature_min: float = 0.002  #: T_min
+    q_beta: float = 0.5  #: β of ΔFQ = β (r + γ V(y) − V(x))
+    q_gamma: float = 0.99  #: γ of the fq values
     q_lambda: float = 1.0  #: λ of Δfq_i = λ ρ_i ΔFQ
     fq_init: float = 0.0  #: initial fq of every rule (0: optimistic, r ≤ 0)
     #: MULTI-GARIC-Q: |s_k| of a hypothetical perturbation is clipped here (SAM s ~ N(0, 1))
@@ -166,9 +166,7 @@ class GARICQ(Agent):
             rulebases = [base, *self._society_arg]
         else:
             rulebases = [base] + [
-                detune(
-                    base, _child_seed(self.seed, k), 1.0 - cfg.perturbation, 1.0 + cfg.perturbation
-                )
+                detune(base, _child_seed(self.seed, k), low=1.0, high=1.0, jitter=cfg.perturbation)
                 for k in range(1, cfg.agents)
             ]
         self._build(rulebases)
