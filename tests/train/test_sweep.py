@@ -27,6 +27,8 @@ from fuzzyrl.train.sweep import (
     trial_id,
 )
 
+ROOT = Path(__file__).resolve().parents[2]
+
 #: a trial: GARIC on the continuous cart-pole for a few hundred steps (about a second).
 EXPERIMENT = """\
 env: fuzzyrl/CartPoleContinuous-v0
@@ -272,3 +274,21 @@ def test_rerun_warns_about_trials_of_a_changed_experiment(tmp_path: Path, local:
     outcome = run_sweep(load_sweep(_grid(tmp_path, "copied")), log=lines.append)
     assert outcome.skipped == 4 and not outcome.failed
     assert any("warning: 4 finished trials ran another version" in line for line in lines), lines
+
+
+@pytest.mark.parametrize("name", ["sweep_garic_cartpole.yaml", "sweep_garic_random.yaml"])
+def test_example_sweep_files_load(name: str) -> None:
+    sweep = load_sweep(ROOT / "examples" / name)
+    trials = sweep.trials()
+    assert len(trials) == len(sweep.points()) * len(sweep.seeds) >= 30
+    assert sweep.experiment == ROOT / "examples" / "garic_cartpole.yaml"
+
+
+def test_ray_backend_without_ray_says_how_to_install_it(
+    folder: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setitem(sys.modules, "ray", None)  # import ray raises ImportError
+    path = _grid(folder, "no_ray")
+    assert cli.main(["sweep", str(path), "--backend", "ray"]) == 2
+    assert "pip install fuzzyrl[ray]" in capsys.readouterr().err
+    assert not any((folder / "no_ray" / "trials").glob("*/result.json"))
