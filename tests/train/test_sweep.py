@@ -292,3 +292,12 @@ def test_ray_backend_without_ray_says_how_to_install_it(
     assert cli.main(["sweep", str(path), "--backend", "ray"]) == 2
     assert "pip install fuzzyrl[ray]" in capsys.readouterr().err
     assert not any((folder / "no_ray" / "trials").glob("*/result.json"))
+
+
+def test_nothing_but_the_ray_backend_imports_ray() -> None:
+    code = (
+        "import sys, fuzzyrl, fuzzyrl.cli, fuzzyrl.agents, fuzzyrl.train.sweep, "
+        "fuzzyrl.train.experiment; print('ray' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
