@@ -63,11 +63,13 @@ SAVE_FORMAT = 1
 class ConfigError(ValueError):
     """A config mapping names an unknown field or gives a value of the wrong type.
 
-    ``field`` is the offending key (for locating it in an experiment file).
+    ``field`` is the offending key (for locating it in an experiment file); ``unknown`` tells
+    an unknown key from a bad value.
     """
 
-    def __init__(self, field: str, message: str):
+    def __init__(self, field: str, message: str, unknown: bool = False):
         self.field = field
+        self.unknown = unknown
         super().__init__(message)
 
 
@@ -100,7 +102,9 @@ class AgentConfig:
         for key, value in values.items():
             if key not in fields:
                 raise ConfigError(
-                    str(key), f"unknown {cls.__name__} field '{key}'" + did_you_mean(key, fields)
+                    str(key),
+                    f"unknown {cls.__name__} field '{key}'" + did_you_mean(key, fields),
+                    unknown=True,
                 )
             kwargs[key] = _coerce(cls, key, fields[key], value)
         return cls(**kwargs)

@@ -182,8 +182,8 @@ class GARIC(Agent):
         return float(g.outputs[0, 0]), g.d_params[0, 0]
 
     def _sigma(self) -> float:
-        # exp(−r̂) with r̂ ≥ −3: σ at most e³ ≈ 20 × sigma_scale [the bound: ours]
-        return self.config.sigma_scale * float(np.exp(-max(self._r_hat, -3.0)))
+        # exp(−r̂) with r̂ clipped to [−1, 1]: σ within sigma_scale · [1/e, e] [the clip: ours]
+        return self.config.sigma_scale * float(np.exp(-min(max(self._r_hat, -1.0), 1.0)))
 
     def _reset_trial(self) -> None:
         self._r_hat = 0.0  # r̂ = 0 at the start of a trial [paper]

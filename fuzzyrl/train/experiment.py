@@ -119,7 +119,20 @@ class _Checker:
         self.problems: list[Problem] = []
 
     def fail(self, path: tuple[str | int, ...], message: str) -> None:
+        """A problem at the value ``path`` leads to (a mapping: at its key)."""
         self.problems.append(Problem(self.reader.locate(path), message))
+
+    def fail_key(self, path: tuple[str, ...], message: str) -> None:
+        """A problem at the key ``path[-1]`` of the mapping ``path[:-1]`` leads to."""
+        node = self.reader.doc
+        for key in path[:-1]:
+            node = node[key]
+        try:
+            line, col = node.lc.key(path[-1])
+        except KeyError:  # a key set by an override has no place in the file: its parent's
+            self.fail(path[:-1], message)
+            return
+        self.problems.append(Problem(Location(self.reader.name, line + 1, col + 1), message))
 
     def keys(self, path: tuple[str, ...], node: Any, allowed: tuple[str, ...], what: str) -> bool:
         if not isinstance(node, dict):
@@ -127,7 +140,7 @@ class _Checker:
             return False
         for key in node:
             if key not in allowed:
-                self.fail(
+                self.fail_key(
                     (*path, key), f"unknown key '{key}' in {what}" + did_you_mean(key, allowed)
                 )
         return True
@@ -242,7 +255,10 @@ def _read_agent(chk: _Checker, doc: Any, exp: Experiment) -> None:
     try:
         AGENTS[exp.agent].config_class.from_dict(dict(config))
     except ConfigError as err:
-        chk.fail(("config", err.field), str(err))
+        if err.unknown:
+            chk.fail_key(("config", err.field), str(err))
+        else:
+            chk.fail(("config", err.field), str(err))
     except (TypeError, ValueError) as err:
         chk.fail(("config",), str(err))
     else:

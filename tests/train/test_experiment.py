@@ -1,0 +1,121 @@
+"""Experiment files: located errors for bad ones (CLI exit 2), the run folder of a good one."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import pytest
+
+from fuzzyrl import load_rulebase
+from fuzzyrl.cli import main
+from fuzzyrl.errors import RulebaseError
+from fuzzyrl.train.experiment import load_experiment
+
+GOOD = """\
+name: tiny
+env: fuzzyrl/CartPoleContinuous-v0
+env_kwargs: {max_episode_steps: 200}
+agent: garic
+rulebase: cartpole_garic.yaml
+detune: {low: 0.05, high: 0.2}
+config:
+  observation: [x, x_dot, theta, theta_dot]
+  eta: 0.3
+seeds: 2
+max_trials: 3
+checkpoint_every: {episodes: 2}
+"""
+
+
+def _write(tmp_path: Path, text: str, name: str = "exp.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+@pytest.mark.parametrize(
+    ("change", "line", "col", "message"),
+    [
+        (("agent: garic", "agent: garik"), 4, 8, "unknown agent 'garik' — did you mean 'garic'?"),
+        (("  eta: 0.3", "  etaa: 0.3"), 9, 3, "unknown GARICConfig field 'etaa' — did you mean 'eta'?"),  # noqa: E501
+        (("  eta: 0.3", "  eta: fast"), 9, 8, "GARICConfig.eta must be float, got str 'fast'"),
+        (("max_trials: 3", "max_trails: 3"), 11, 1, "unknown key 'max_trails' in the experiment"),
+        (("max_trials: 3", "max_trials: 0"), 11, 13, "'max_trials' must be an integer ≥ 1, got 0"),
+        (("seeds: 2", "seeds: [0, x]"), 10, 8, "'seeds' must be a count or a list of integers"),
+        (("env: fuzzyrl/CartPoleContinuous-v0", "env: fuzzyrl/CartPoleContinous-v0"), 2, 6,
+         "unknown env id 'fuzzyrl/CartPoleContinous-v0' — did you mean"),
+        (("rulebase: cartpole_garic.yaml", "rulebase: nowhere.yaml"), 5, 11, "no rulebase 'nowhere.yaml'"),  # noqa: E501
+        (("detune: {low: 0.05, high: 0.2}", "detune: {low: 0.05, hihg: 0.2}"), 6, 21,
+         "unknown key 'hihg' in detune — did you mean 'high'?"),
+        (("checkpoint_every: {episodes: 2}", "checkpoint_every: {every: 2}"), 12, 20,
+         "unknown key 'every' in checkpoint_every"),
+    ],
+)  # fmt: skip
+def test_bad_experiment_files_give_located_errors(
+    tmp_path: Path, change: tuple[str, str], line: int, col: int, message: str
+) -> None:
+    old, new = change
+    assert old in GOOD
+    path = _write(tmp_path, GOOD.replace(old, new))
+    with pytest.raises(RulebaseError) as info:
+        load_experiment(path)
+    found = [p for p in info.value.problems if message in p.message]
+    assert found, info.value.problems
+    where = found[0].where
+    assert (where.file, where.line, where.column) == (str(path), line, col)
+
+
+def test_every_problem_is_reported_at_once_and_a_missing_budget_is_one(tmp_path: Path) -> None:
+    text = GOOD.replace("max_trials: 3\n", "").replace("agent: garic", "agent: 3")
+    with pytest.raises(RulebaseError) as info:
+        load_experiment(_write(tmp_path, text))
+    messages = [p.message for p in info.value.problems]
+    assert any("missing a budget" in m for m in messages)
+    assert any("'agent' must be a string" in m for m in messages)
+
+
+def test_the_cli_prints_located_problems_and_exits_2(tmp_path: Path, capsys) -> None:
+    path = _write(tmp_path, GOOD.replace("  eta: 0.3", "  etaa: 0.3"))
+    assert main(["train", str(path)]) == 2
+    out = capsys.readouterr()
+    assert out.out.startswith(f"{path}:9:3: unknown GARICConfig field 'etaa'")
+    assert "Traceback" not in out.out + out.err
+    _write(tmp_path, "env: [unclosed\n", "broken.yaml")
+    assert main(["train", str(tmp_path / "broken.yaml")]) == 2
+    assert "broken.yaml:" in capsys.readouterr().out
+    assert main(["evaluate", str(tmp_path)]) == 2
+    assert "not a run folder" in capsys.readouterr().out
+
+
+def test_overrides_replace_dotted_keys_and_are_checked(tmp_path: Path) -> None:
+    path = _write(tmp_path, GOOD)
+    assert load_experiment(path, overrides={"config.eta": 0.7}).config["eta"] == 0.7
+    with pytest.raises(RulebaseError, match="did you mean 'beta'"):
+        load_experiment(path, overrides={"config.betta": 0.7})
+
+
+def test_train_writes_the_run_folder_and_evaluate_reads_it(tmp_path: Path, capsys) -> None:
+    path = _write(tmp_path, GOOD)
+    out = tmp_path / "run"
+    assert main(["train", str(path), "--out", str(out)]) == 0
+    captured = capsys.readouterr()
+    line = captured.out.strip().splitlines()[-1]
+    assert line.startswith("tiny: trials to success per seed: ")
+    assert line.endswith(f"run folder {out}")
+    assert "tiny seed 0" in captured.err  # the progress bar
+    assert (out / "config.yaml").read_text() == GOOD
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["horizon"] == 200 and set(summary["seeds"]) == {"0", "1"}
+    assert (out / "learning_curve.png").read_bytes()[:4] == b"\x89PNG"
+    for seed in (0, 1):
+        folder = out / f"seed_{seed}"
+        rows = list(csv.DictReader((folder / "metrics.csv").open()))
+        assert len(rows) == 3 and {"episode", "steps", "return", "length"} <= set(rows[0])
+        assert summary["seeds"][str(seed)]["episodes"] == 3
+        assert load_rulebase(folder / "tuned.yaml").name == "cartpole-garic"
+        assert (folder / "checkpoints" / "agent_ep000002.zip").is_file()
+    assert main(["evaluate", str(out), "--episodes", "1", "--max-steps", "50"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert [ln.split(":")[0] for ln in lines] == ["seed 0", "seed 1"]
