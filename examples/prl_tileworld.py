@@ -66,7 +66,7 @@ def run_one(
 
 def consequents(team: MACFRLTeam) -> dict[str, float]:
     """The learned consequent of every rule, by rule text."""
-    rb = team.rulebases()[0]
+    rb = team.policy.rulebases()[0]
     out = rb.outputs[0]
     value = {t.name: float(t.params[0]) for t in out.terms}
     return {rule.text: value[rule.consequents[0].term] for rule in rb.rules}
@@ -111,7 +111,9 @@ def main(argv: list[str] | None = None) -> None:
             crowd[kind].append(crowded)
             if kind in learned:
                 learned[kind].append(consequents(team))
-                team.rulebases()[0].dump(str(args.out / "rulebases" / f"{kind}_seed{seed}.yaml"))
+                team.policy.rulebases()[0].dump(
+                    str(args.out / "rulebases" / f"{kind}_seed{seed}.yaml")
+                )
         print(f"seed {seed}: " + ", ".join(f"{k} {scores[k][-1]:.3f}" for k in KINDS), flush=True)
 
     summary = {k: interval(v) for k, v in scores.items()}

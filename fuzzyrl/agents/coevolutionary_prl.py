@@ -40,10 +40,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from fuzzyrl.agents.base import AgentConfig
-from fuzzyrl.agents.exploration import greedy
-from fuzzyrl.agents.prl import PRLConfig
-from fuzzyrl.agents.prl_team import TeamPolicy
+from fuzzyrl.agents.prl_team import PerceptionTeam, TeamConfig
 from fuzzyrl.fuzzy.model import RuleBase
 
 Array = np.ndarray
@@ -59,7 +56,7 @@ POLICIES: dict[str, tuple[str, str]] = {
 
 
 @dataclass
-class CoevolutionaryPRLConfig(PRLConfig, AgentConfig):
+class CoevolutionaryPRLConfig(TeamConfig):
     """Hyper-parameters (the paper publishes λ ∈ {0, 0.5, 0.9} only; the rest are ours).
 
     Exploration: ε-greedy with ε = 0.1 while training (ours, :class:`PRLConfig`'s default).
@@ -73,33 +70,31 @@ class CoevolutionaryPRLConfig(PRLConfig, AgentConfig):
     trace_decay: float = 0.0
     #: both policies learn from the team's total reward instead of the vehicle's own (ours).
     team_reward: bool = False
-    #: one learner a policy shared by the vehicles (ours) or one an agent.
-    parameter_sharing: bool = True
 
 
-class CoevolutionaryPRLTeam:
+class CoevolutionaryPRLTeam(PerceptionTeam):
     """The vehicles of ``envs.sensor_allocation_v0`` (a :class:`~fuzzyrl.train.parallel_loop.Team`).
+
+    Two decisions, :data:`POLICIES`: ``"sensor"`` (candidates: the targets) and ``"motion"``
+    (candidates: the 9 directions); an action is ``(target, direction)``.
 
     Parameters
     ----------
     agents
         The env's ``possible_agents``.
     rulebases
-        ``{"sensor": ..., "motion": ...}``; the inputs of each are, in order, the columns of the
-        observation's ``x`` (per candidate target) or ``y`` (per direction). Default: the shipped
-        ``sensor_allocation.yaml`` and ``sensor_motion.yaml``.
+        ``{"sensor": ..., "motion": ...}`` (either may be left out); the inputs of each are, in
+        order, the columns of the observation's ``x`` (per candidate target) or ``y`` (per
+        direction). Default: the shipped ``sensor_allocation.yaml`` and ``sensor_motion.yaml``.
     seed
         Seeds the team's generator.
     config
         :class:`CoevolutionaryPRLConfig`.
     """
 
-    #: registry name (``agent:`` in a multi-agent experiment file, run by
-    #: :func:`fuzzyrl.train.parallel_loop.run_parallel_experiment`).
     name: ClassVar[str] = "coevolutionary_prl"
-    config_class: ClassVar[type[AgentConfig]] = CoevolutionaryPRLConfig
-    #: a team of a PettingZoo parallel env, not a single Gymnasium agent.
-    parallel: ClassVar[bool] = True
+    config_class: ClassVar[type[TeamConfig]] = CoevolutionaryPRLConfig
+    config: CoevolutionaryPRLConfig
 
     def __init__(
         self,
@@ -110,21 +105,12 @@ class CoevolutionaryPRLTeam:
     ) -> None:
         from fuzzyrl import load_rulebase, rulebase_path
 
-        self.config = config or CoevolutionaryPRLConfig()
-        self.agents = list(agents)
-        self.rng = np.random.default_rng(seed)
         given = rulebases or {}
-        self.policies = {
-            policy: TeamPolicy(
-                given.get(policy) or load_rulebase(rulebase_path(shipped)),
-                len(self.agents),
-                self.config.parameter_sharing,
-                self.config,
-                self.rng,
-            )
+        chosen = {
+            policy: given.get(policy) or load_rulebase(rulebase_path(shipped))
             for policy, (shipped, _) in POLICIES.items()
         }
-        self.explorer = self.config.explorer()
+        super().__init__(agents, chosen, seed, config or CoevolutionaryPRLConfig())
 
     @classmethod
     def for_experiment(
@@ -134,55 +120,22 @@ class CoevolutionaryPRLTeam:
         one, the motion policy is the shipped ``sensor_motion.yaml``."""
         return cls(agents, {"sensor": rulebase}, seed=seed, config=config)
 
-    def features(self, observations: Observations, policy: str) -> Array:
+    def percepts(self, observations: Observations, policy: str) -> Array:
         """The candidates' features of ``policy`` for every vehicle, ``[N, C, 2]``."""
         key = POLICIES[policy][1]
         return np.stack([np.asarray(observations[a][key], dtype=float) for a in self.agents])
 
-    def values(self, observations: Observations, policy: str) -> Array:
-        """``Q`` of every candidate of ``policy`` for every vehicle, ``[N, C]``."""
-        learner = self.policies[policy]
-        return learner.values(learner.features(self.features(observations, policy)))
+    def chosen(self, actions: dict[str, Array], policy: str) -> Array:
+        """The target (``"sensor"``) or direction (``"motion"``) every vehicle chose."""
+        column = list(POLICIES).index(policy)
+        return np.array([int(actions[a][column]) for a in self.agents])
 
-    def _choose(self, observations: Observations, explore: bool) -> dict[str, Array]:
-        select = self.explorer.select if explore else greedy
-        chosen = np.stack([select(self.values(observations, p), self.rng) for p in POLICIES])
-        return {agent: chosen[:, i].astype(np.int64) for i, agent in enumerate(self.agents)}
+    def to_actions(self, choices: dict[str, Array]) -> dict[str, Array]:
+        """``(target, direction)`` of every vehicle."""
+        pairs = np.stack([choices[p] for p in POLICIES], axis=1).astype(np.int64)
+        return dict(zip(self.agents, pairs, strict=True))
 
-    # -- the Team protocol ------------------------------------------------------------------------
-    def on_episode_start(self, observations: Observations) -> None:
-        """Clear the eligibility traces."""
-        for policy in self.policies.values():
-            policy.start_episode()
-
-    def act(self, observations: Observations) -> dict[str, Array]:
-        """(target, direction) of every vehicle, each chosen ε-greedily by its own policy."""
-        return self._choose(observations, explore=True)
-
-    def predict(self, observations: Observations) -> dict[str, Array]:
-        """The greedy (target, direction) of every vehicle (random tie-break)."""
-        return self._choose(observations, explore=False)
-
-    def observe(
-        self,
-        observations: Observations,
-        actions: dict[str, Array],
-        rewards: dict[str, float],
-        next_observations: Observations,
-        terminations: dict[str, bool],
-        truncations: dict[str, bool],
-    ) -> None:
-        """One TD(λ) step of both policies of every vehicle, from the common reward."""
-        own = np.array([rewards[a] for a in self.agents])
-        reward = np.full_like(own, own.sum()) if self.config.team_reward else own
-        terminated = np.array([terminations[a] for a in self.agents])
-        chosen = np.stack([np.asarray(actions[a], dtype=np.intp) for a in self.agents])
-        rows = np.arange(len(self.agents))
-        for p, (name, learner) in enumerate(self.policies.items()):
-            F = learner.features(self.features(observations, name))
-            next_F = learner.features(self.features(next_observations, name))
-            learner.learn(F[rows, chosen[:, p]], reward, next_F, terminated)
-
-    def rulebases(self) -> dict[str, list[RuleBase]]:
-        """The learned rulebases of each policy (one when shared, else one a vehicle)."""
-        return {name: policy.rulebases() for name, policy in self.policies.items()}
+    def learning_rewards(self, rewards: dict[str, float]) -> Array:
+        """The common reward of both policies: the vehicle's own, or the team's total."""
+        own = super().learning_rewards(rewards)
+        return np.full_like(own, own.sum()) if self.config.team_reward else own

@@ -44,10 +44,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from fuzzyrl.agents.base import AgentConfig
-from fuzzyrl.agents.exploration import greedy
-from fuzzyrl.agents.prl import PRLConfig
-from fuzzyrl.agents.prl_team import TeamPolicy
+from fuzzyrl.agents.prl_team import PerceptionTeam, TeamConfig, TeamPolicy
 from fuzzyrl.fuzzy.model import RuleBase
 
 Array = np.ndarray
@@ -66,7 +63,7 @@ _RULEBASES = {
 
 
 @dataclass
-class MACFRLConfig(PRLConfig, AgentConfig):
+class MACFRLConfig(TeamConfig):
     """Hyper-parameters of a MAC-FRL team (the paper publishes none of the learning constants).
 
     Exploration: ε-greedy with ε = 0.1 while training (ours, :class:`PRLConfig`'s default).
@@ -80,8 +77,6 @@ class MACFRLConfig(PRLConfig, AgentConfig):
     trace_decay: float = 0.0
     #: ``"coordinating"``, ``"independent"`` or ``"random"`` (the paper's three agents).
     kind: str = "coordinating"
-    #: one learner shared by the team (ours) or one learner an agent.
-    parameter_sharing: bool = True
     #: also evaluate staying in place (ours; the paper evaluates the 8 adjacent cells).
     allow_stay: bool = False
 
@@ -95,8 +90,10 @@ def default_rulebase(kind: str) -> RuleBase:
     return load_rulebase(rulebase_path(_RULEBASES[kind]))
 
 
-class MACFRLTeam:
+class MACFRLTeam(PerceptionTeam):
     """The agents of one tileworld team (a :class:`fuzzyrl.train.parallel_loop.Team`).
+
+    One decision, ``"move"``: its candidates are the cells the moves lead to.
 
     Parameters
     ----------
@@ -112,12 +109,9 @@ class MACFRLTeam:
         :class:`MACFRLConfig`.
     """
 
-    #: registry name (``agent:`` in a multi-agent experiment file, run by
-    #: :func:`fuzzyrl.train.parallel_loop.run_parallel_experiment`).
     name: ClassVar[str] = "mac_frl"
-    config_class: ClassVar[type[AgentConfig]] = MACFRLConfig
-    #: a team of a PettingZoo parallel env, not a single Gymnasium agent.
-    parallel: ClassVar[bool] = True
+    config_class: ClassVar[type[TeamConfig]] = MACFRLConfig
+    config: MACFRLConfig
 
     def __init__(
         self,
@@ -126,18 +120,13 @@ class MACFRLTeam:
         seed: int = 0,
         config: MACFRLConfig | None = None,
     ) -> None:
-        self.config = config or MACFRLConfig()
+        config = config or MACFRLConfig()
+        rulebase = rulebase or default_rulebase(config.kind)
+        super().__init__(agents, {"move": rulebase}, seed, config)
         if self.config.kind not in KINDS:
             raise ValueError(f"unknown kind '{self.config.kind}': one of {', '.join(KINDS)}")
-        self.agents = list(agents)
-        self.rng = np.random.default_rng(seed)
-        rulebase = rulebase or default_rulebase(self.config.kind)
         self.inputs = rulebase.input_names
         self.moves = np.arange(0 if self.config.allow_stay else 1, 9)
-        self.policy = TeamPolicy(
-            rulebase, len(self.agents), self.config.parameter_sharing, self.config, self.rng
-        )
-        self.explorer = self.config.explorer()
 
     @classmethod
     def for_experiment(
@@ -147,11 +136,16 @@ class MACFRLTeam:
         return cls(agents, rulebase, seed=seed, config=config)
 
     @property
+    def policy(self) -> TeamPolicy:
+        """The team's one decision."""
+        return self.policies["move"]
+
+    @property
     def learns(self) -> bool:
         """False for random agents."""
         return self.config.kind != "random"
 
-    def features(self, observations: Observations) -> Array:
+    def percepts(self, observations: Observations, policy: str = "move") -> Array:
         """The rulebase's inputs at every candidate move of every agent, ``[N, C, n_inputs]``."""
         return np.stack(
             [
@@ -160,32 +154,20 @@ class MACFRLTeam:
             ]
         )
 
-    def values(self, observations: Observations) -> Array:
-        """``Q(s, L)`` of every candidate move of every agent, ``[N, C]``."""
-        return self.policy.values(self.policy.features(self.features(observations)))
+    def chosen(self, actions: dict[str, int], policy: str = "move") -> Array:
+        """The candidate index of every agent's move."""
+        return np.searchsorted(self.moves, [int(actions[a]) for a in self.agents])
 
-    def _actions(self, choices: Array) -> dict[str, int]:
-        return {a: int(self.moves[c]) for a, c in zip(self.agents, choices, strict=True)}
+    def to_actions(self, choices: dict[str, Array]) -> dict[str, int]:
+        """The moves of the chosen candidates."""
+        return {a: int(self.moves[c]) for a, c in zip(self.agents, choices["move"], strict=True)}
 
-    def _random(self) -> dict[str, int]:
-        return self._actions(self.rng.integers(len(self.moves), size=len(self.agents)))
-
-    # -- the Team protocol ------------------------------------------------------------------------
-    def on_episode_start(self, observations: Observations) -> None:
-        """Clear the eligibility traces."""
-        self.policy.start_episode()
-
-    def act(self, observations: Observations) -> dict[str, int]:
-        """ε-greedy (or Boltzmann) moves; uniformly random ones for random agents."""
+    def _choose(self, observations: Observations, explore: bool) -> dict[str, int]:
         if not self.learns:
-            return self._random()
-        return self._actions(self.explorer.select(self.values(observations), self.rng))
-
-    def predict(self, observations: Observations) -> dict[str, int]:
-        """Greedy moves (random tie-break); uniformly random ones for random agents."""
-        if not self.learns:
-            return self._random()
-        return self._actions(greedy(self.values(observations), self.rng))
+            return self.to_actions(
+                {"move": self.rng.integers(len(self.moves), size=len(self.agents))}
+            )
+        return super()._choose(observations, explore)
 
     def observe(
         self,
@@ -197,17 +179,7 @@ class MACFRLTeam:
         truncations: dict[str, bool],
     ) -> None:
         """One fuzzy Q-learning step of every agent (in turn, on the shared q when shared)."""
-        if not self.learns:
-            return
-        F = self.policy.features(self.features(observations))
-        chosen = np.searchsorted(self.moves, [int(actions[a]) for a in self.agents])
-        self.policy.learn(
-            F[np.arange(len(self.agents)), chosen],
-            np.array([rewards[a] for a in self.agents]),
-            self.policy.features(self.features(next_observations)),
-            np.array([terminations[a] for a in self.agents]),
-        )
-
-    def rulebases(self) -> list[RuleBase]:
-        """The learned rulebase(s): one when shared, else one an agent."""
-        return self.policy.rulebases()
+        if self.learns:
+            super().observe(
+                observations, actions, rewards, next_observations, terminations, truncations
+            )

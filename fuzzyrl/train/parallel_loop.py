@@ -83,8 +83,8 @@ class Team(Protocol):
     def predict(self, observations: Observations) -> dict[str, Any]:
         """One action per live agent, without exploration or learning (used when testing)."""
 
-    def rulebases(self) -> Any:
-        """The learned rulebase(s): a list, or a mapping of policy name to a list."""
+    def rulebases(self) -> dict[str, list[Any]]:
+        """The learned rulebases: for every decision (policy) name, one or one an agent."""
 
 
 class Runner:
@@ -159,13 +159,16 @@ def is_parallel_env(name: str) -> bool:
 
 
 def _named_rulebases(team: Team) -> dict[str, Any]:
-    """``{file stem: rulebase}`` of the team's learned rulebases."""
+    """``{file stem: rulebase}`` of the team's learned rulebases (``tuned[_policy][_i]``)."""
     learned = team.rulebases()
-    groups = learned.items() if isinstance(learned, dict) else [("", learned)]
     out = {}
-    for policy, rulebases in groups:
+    for policy, rulebases in learned.items():
         for i, rb in enumerate(rulebases):
-            parts = ["tuned", policy, str(i) if len(rulebases) > 1 else ""]
+            parts = [
+                "tuned",
+                policy if len(learned) > 1 else "",
+                str(i) if len(rulebases) > 1 else "",
+            ]
             out["_".join(p for p in parts if p)] = rb
     return out
 

@@ -53,7 +53,7 @@ def test_independent_learners_keep_their_own_consequents():
     team = MACFRLTeam(env.possible_agents, seed=0, config=MACFRLConfig(parameter_sharing=False))
     Runner(team, env, seed=0).run(100, learn=True)
     theta = team.policy.theta
-    assert len(team.rulebases()) == 5
+    assert len(team.rulebases()["move"]) == 5
     assert not np.allclose(theta[0], theta[1])
 
 
@@ -77,7 +77,7 @@ def test_learned_consequents_prefer_high_demand_and_low_agent_potential(radius):
     q = dict(zip(("SS", "SL", "LS", "LL"), team.policy.theta[0], strict=True))
     assert q["LS"] > q["SS"] + 0.5  # demand LARGE beats SMALL, at low agent potential
     assert q["LS"] > q["LL"] + 0.5  # agent potential SMALL beats LARGE, at high demand
-    rb = team.rulebases()[0]
+    rb = team.rulebases()["move"][0]
     assert [t.params[0] for t in rb.outputs[0].terms] == pytest.approx(list(q.values()))
 
 
