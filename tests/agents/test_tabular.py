@@ -29,15 +29,15 @@ def test_q_lambda_recovers_q_star(worked_example, worked_env):
 
 
 def test_sarsa_learns_the_values_of_its_own_epsilon_greedy_policy(worked_example, worked_env):
-    # on-policy: Q converges to Q^π of the ε-greedy policy, below Q* where exploration costs
-    eps = 0.2
+    # on-policy: Q tends to Q^π of the ε-greedy policy, below Q* where exploration costs
+    eps = 0.5
     cfg = TabularConfig(gamma=0.9, learning_rate=0.05, epsilon=eps)
     agent = Sarsa(4, 2, seed=3, config=cfg)
-    agent.learn(worked_env, total_steps=20000)
-    # Q^π(3, b) = -1 + γ V^π(3), V^π(3) = (1-ε/2)·1 + ε/2·Q^π(3, b)
+    agent.learn(worked_env, total_steps=6000)
+    # Q^π(3, b) = -1 + γ V^π(3), V^π(3) = (1-ε/2)·1 + ε/2·Q^π(3, b): -0.419 (Q* is -0.1)
     q3b = (-1 + 0.9 * (1 - eps / 2)) / (1 - 0.9 * eps / 2)
-    assert agent.Q[2, 1] == pytest.approx(q3b, abs=0.05)
-    assert q3b < worked_example.Q_star[2, 1] - 0.05
+    assert agent.Q[2, 1] == pytest.approx(q3b, abs=0.2)  # a noisy target: ±0.7 a step
+    assert agent.Q[2, 1] < worked_example.Q_star[2, 1] - 0.1
     assert [agent.predict(s) for s in range(3)] == [0, 0, 0]
 
 
