@@ -27,21 +27,12 @@ import json
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
-
 from envs import sensor_allocation_v0
 from fuzzyrl.agents.coevolutionary_prl import CoevolutionaryPRLConfig, CoevolutionaryPRLTeam
 from fuzzyrl.train.parallel_loop import Runner
+from fuzzyrl.train.sweep import mean_ci95
 
 LAMBDAS = (0.0, 0.5, 0.9)
-
-
-def interval(scores: list[float]) -> tuple[float, float]:
-    """Mean and half-width of the 95 % Student-t confidence interval of the mean."""
-    x = np.asarray(scores, dtype=float)
-    if len(x) < 2:
-        return float(x.mean()), 0.0
-    return float(x.mean()), float(stats.t.ppf(0.975, len(x) - 1) * stats.sem(x))
 
 
 def parse_overrides(pairs: list[str]) -> dict[str, object]:
@@ -136,8 +127,8 @@ def main(argv: list[str] | None = None) -> None:
             print(f"λ {lam:g} seed {seed}: before {b:.3f} after {a:.3f}", flush=True)
 
     table = {
-        "before": [interval(before[lam]) for lam in LAMBDAS],
-        "after": [interval(after[lam]) for lam in LAMBDAS],
+        "before": [mean_ci95(before[lam]) for lam in LAMBDAS],
+        "after": [mean_ci95(after[lam]) for lam in LAMBDAS],
     }
     results = {
         "lambda": list(LAMBDAS),

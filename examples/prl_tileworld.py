@@ -27,19 +27,10 @@ import json
 from pathlib import Path
 
 import numpy as np
-from scipy import stats
-
 from envs import tileworld_v0
 from fuzzyrl.agents.tileworld_agents import KINDS, MACFRLConfig, MACFRLTeam
 from fuzzyrl.train.parallel_loop import Runner
-
-
-def interval(scores: list[float]) -> tuple[float, float]:
-    """Mean and half-width of the 95 % Student-t confidence interval of the mean."""
-    x = np.asarray(scores, dtype=float)
-    if len(x) < 2:
-        return float(x.mean()), 0.0
-    return float(x.mean()), float(stats.t.ppf(0.975, len(x) - 1) * stats.sem(x))
+from fuzzyrl.train.sweep import mean_ci95
 
 
 def crowding(env: tileworld_v0.TileworldEnv) -> float:
@@ -50,10 +41,17 @@ def crowding(env: tileworld_v0.TileworldEnv) -> float:
 
 
 def run_one(
-    kind: str, seed: int, radius: float | None, train_steps: int, test_steps: int
+    kind: str,
+    seed: int,
+    radius: float | None,
+    train_steps: int,
+    test_steps: int,
+    env_kwargs: dict[str, object],
 ) -> tuple[float, float, MACFRLTeam]:
     """Train and test one team; return its score, its test crowding and the team."""
-    env = tileworld_v0.parallel_env(radius=radius, max_cycles=train_steps + test_steps)
+    env = tileworld_v0.parallel_env(
+        radius=radius, max_cycles=train_steps + test_steps, **env_kwargs
+    )
     team = MACFRLTeam(env.possible_agents, seed=seed, config=MACFRLConfig(kind=kind))
     runner = Runner(team, env, seed)
     runner.run(train_steps, learn=True)
@@ -97,6 +95,12 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--train-steps", type=int, default=1000)
     parser.add_argument("--test-steps", type=int, default=100)
     parser.add_argument("--out", type=Path, default=Path("runs/prl_tileworld"))
+    parser.add_argument(
+        "--env-kwargs",
+        type=json.loads,
+        default={},
+        help="more tileworld_v0 arguments as JSON, for sensitivity runs: '{\"vanish_prob\": 0.05}'",
+    )
     args = parser.parse_args(argv)
     radius = None if args.radius in ("inf", "none", "None") else float(args.radius)
 
@@ -106,7 +110,9 @@ def main(argv: list[str] | None = None) -> None:
     learned: dict[str, list[dict[str, float]]] = {k: [] for k in KINDS if k != "random"}
     for seed in range(args.seeds):
         for kind in KINDS:
-            score, crowded, team = run_one(kind, seed, radius, args.train_steps, args.test_steps)
+            score, crowded, team = run_one(
+                kind, seed, radius, args.train_steps, args.test_steps, args.env_kwargs
+            )
             scores[kind].append(score)
             crowd[kind].append(crowded)
             if kind in learned:
@@ -116,10 +122,11 @@ def main(argv: list[str] | None = None) -> None:
                 )
         print(f"seed {seed}: " + ", ".join(f"{k} {scores[k][-1]:.3f}" for k in KINDS), flush=True)
 
-    summary = {k: interval(v) for k, v in scores.items()}
+    summary = {k: mean_ci95(v) for k, v in scores.items()}
     random_mean = summary["random"][0]
     details = {
         "radius": args.radius,
+        "env_kwargs": args.env_kwargs,
         "seeds": args.seeds,
         "train_steps": args.train_steps,
         "test_steps": args.test_steps,
@@ -127,7 +134,7 @@ def main(argv: list[str] | None = None) -> None:
             k: {"mean": m, "ci95": h, "vs_random": m / random_mean - 1.0}
             for k, (m, h) in summary.items()
         },
-        "crowding": {k: interval(v) for k, v in crowd.items()},
+        "crowding": {k: mean_ci95(v) for k, v in crowd.items()},
         "consequents": learned,
     }
     (args.out / "results.json").write_text(json.dumps(scores, indent=1))
