@@ -27,6 +27,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+
 from envs import sensor_allocation_v0
 from fuzzyrl.agents.coevolutionary_prl import CoevolutionaryPRLConfig, CoevolutionaryPRLTeam
 from fuzzyrl.train.parallel_loop import Runner

@@ -27,6 +27,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+
 from envs import tileworld_v0
 from fuzzyrl.agents.tileworld_agents import KINDS, MACFRLConfig, MACFRLTeam
 from fuzzyrl.train.parallel_loop import Runner
