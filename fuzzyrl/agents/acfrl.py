@@ -20,57 +20,86 @@ Stochastic policy [paper: Gaussian around the actor's output]
     clipping at 0 power). The clipping is treated as part of the env [ours]: the policy is the
     Gaussian over the *unclipped* ``u`` and its score ``∇_θ log π(u|x) = (u − F)/σ² ∇_θ F`` uses
     ``u``, which keeps the likelihood-ratio gradient unbiased whatever the env does with ``u``
-    (the censored density of ``a`` at 0 is never needed). Schedule [ours]:
+    (the censored density of ``a`` at 0 is never needed). Where no rule fires there is nothing
+    to learn (``∇_θ F = 0``) and the policy plays the default without noise [ours: exploring an
+    empty buffer's power would only cost]. Schedule [ours]:
     ``σ_t = σ_min + (σ_0 − σ_min) / (1 + t/τ_σ)``.
 
-Critic: average-cost TD(0) [Tsitsiklis & Van Roy, Automatica 35, 1999; Konda & Tsitsiklis]
+Critic: average-cost TD(λ) [Tsitsiklis & Van Roy, Automatica 35, 1999; Konda & Tsitsiklis]
     A running estimate ρ of the average cost and a differential value ``h(x) = v · φ(x)``::
 
         δ_t = c_t − ρ_t + h(x_{t+1}) − h(x_t)
-        ρ_{t+1} = ρ_t + α_t (c_t − ρ_t)
-        v_{t+1} = v_t + α_t δ_t φ(x_t)
+        z_t = λ z_{t−1} + φ(x_t)                  (eligibility trace, z = 0 at an episode start)
+        v_{t+1} = v_t + α_t δ_t z_t
+        ρ_{t+1} = ρ_t + α'_t (c_t − ρ_t),          α'_t = average_lr_scale · α_t
 
     ``h(x_{t+1})`` is dropped when the env *terminates* (nothing follows); a truncation (time
-    limit) bootstraps [Gymnasium's semantics]. Features [ours]: the critic's own fuzzy partition,
-    a product of ``critic_knots`` uniformly spaced triangular labels on each rulebase input's
-    range (a partition of unity, so every ``h`` on the knots is representable; on the discrete
-    power-control env with 11 knots on backlog [0, 10] and on interference [0.25, 8] the knots
-    hold every state, i.e. the critic is exact there).
+    limit) bootstraps [Gymnasium's semantics]. ρ moves ``average_lr_scale`` times slower than
+    ``v`` [ours: a fast ρ follows the busy periods of the queue and only adds noise to δ; the
+    features sum to 1, so ``v`` absorbs a constant error of ρ]. Features [ours]: the critic's
+    own fuzzy partition, a product of ``critic_knots`` uniformly spaced triangular labels on each
+    rulebase input's range (a partition of unity, so every ``h`` on the knots is representable;
+    on the discrete power-control env, with 11 knots on backlog [0, 10] and on interference
+    [0.25, 8], every state is a knot: the critic is a table there).
 
 Actor update [paper, spec §5; sign for costs]
-    ``θ_{t+1} = θ_t − β_t δ_t (u_t − F(x_t; θ_t)) / σ_t² ∇_θ F(x_t; θ_t)``: the TD error is an
-    estimate of the advantage of ``u_t`` at ``x_t``, so a costlier-than-expected action pushes
-    ``F`` away from it. ``θ`` is not projected [ours]; the actor's output can go below 0 (the
-    applied power is clipped), which is how a six-rule blend expresses back-off to 0 power.
+    ``θ_{t+1} = θ_t − β_t δ̃_t (u_t − F(x_t; θ_t)) / σ_t² · M_t⁻¹ ∇_θ F(x_t; θ_t)``: the TD error
+    estimates the advantage of ``u_t`` at ``x_t``, so a costlier-than-expected action pushes
+    ``F`` away from it. Two positive scalings [ours], both converging, so that asymptotically
+    they only rescale β by a fixed positive diagonal matrix (the direction stays one of descent
+    and the stationary points are those of J):
+
+    * ``δ̃_t = δ_t / s_t``, ``s_t² ← s_t² + α'_t (δ_t² − s_t²)`` the running mean square of δ:
+      one ``actor_lr`` fits costs of any scale (the power-control costs grow tenfold from
+      λ = 0.1 to 0.6);
+    * ``M_t = diag(max(m_k, activity_floor))``, ``m ← m + α'_t (∇_θ F − m)`` the running mean
+      activity of each consequent: a rarely fired rule (a long queue at λ = 0.1) learns at the
+      pace of a common one.
+
+    The actor waits ``actor_delay`` steps for the critic (β_t = 0 before) [ours]. ``θ`` is not
+    projected [ours]: a consequent may go below 0 (the applied power is clipped), which is how a
+    six-rule blend expresses back-off to 0 power.
+
+Learned policy [ours: Polyak–Ruppert averaging, Polyak & Juditsky 1992]
+    :meth:`ACFRL.predict` (deterministic) and :meth:`ACFRL.rulebase` use ``θ̄``, the average of
+    the actor's iterates weighted towards the recent ones: ``θ̄ ← θ̄ + min(1, c/n) (θ − θ̄)`` at
+    the n-th actor step (``c = average_weight``; c = 1 is the plain mean): the deterministic
+    policy ``a = clip(F(x; θ̄))``. Exploration and learning use θ.
 
 Step sizes [ours; the form satisfies Konda & Tsitsiklis' conditions]
-    ``α_t = α_0 / (1 + t/τ_α)^κ_α`` (critic and ρ), ``β_t = β_0 / (1 + t/τ_β)^κ_β`` (actor).
+    ``α_t = α_0 / (1 + t/τ_α)^κ_α`` (critic; ρ, s² and m at ``average_lr_scale`` times it) and,
+    with ``t' = t − actor_delay``, ``β_t = β_0 / (1 + t'/τ_β)^κ_β`` (actor).
 
 Convergence conditions (what the result relies on; Konda & Tsitsiklis, "On actor-critic
 algorithms", SIAM J. Control Optim. 42(4), 2003; Berenji & Vengerov 2000 for the fuzzy actor)
     * two time scales: ``Σ α_t = Σ β_t = ∞``, ``Σ α_t² < ∞``, ``Σ β_t² < ∞`` and
       ``β_t / α_t → 0`` — here ``1/2 < κ_α < κ_β ≤ 1`` (checked by :class:`ACFRLConfig`);
     * for every ``θ`` the Markov chain under the policy is irreducible and aperiodic (the
-      power-control queue with Poisson arrivals and ``σ > 0`` is), and the policy ``π(u|x; θ)`` is
-      twice differentiable in ``θ`` with bounded derivatives — true of the Gaussian around a TSK
+      power-control queue with Poisson arrivals is), and the policy ``π(u|x; θ)`` is twice
+      differentiable in ``θ`` with bounded derivatives — true of the Gaussian around a TSK
       output with fixed labels, for a *fixed* σ;
-    * the critic's features are bounded and linearly independent; the guarantee is convergence
-      of ``θ`` to a neighbourhood of a stationary point of ``J`` whose size shrinks with the
-      critic's approximation error (TD-actor variant), not to the global optimum.
+    * the critic's features are bounded and linearly independent, and the iterates stay
+      bounded; the guarantee is convergence of ``θ`` to a neighbourhood of a stationary point of
+      ``J`` whose size shrinks with the critic's approximation error (the TD-error actor; λ → 1
+      in K–T's TD(λ) critic), not to the global optimum.
+
     Departures [ours]: σ is annealed towards ``σ_min > 0`` (the limit policy is the Gaussian of
-    ``σ_min``; deterministic evaluation uses ``a = clip(F)``), the iterates are not projected
-    onto a bounded set, and training is finite, so the conditions describe the limit only.
+    ``σ_min``, while the deterministic ``clip(F(x; θ̄))`` is evaluated), the iterates are not
+    projected onto a bounded set, λ < 1 is fixed, and training is finite: the conditions describe
+    the limit only.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
 from typing import Any
 
 import numpy as np
 
 from fuzzyrl.agents.base import Agent, AgentConfig
+from fuzzyrl.fuzzy.model import RuleBase
 
 Array = np.ndarray
 
@@ -83,16 +112,20 @@ class ACFRLConfig(AgentConfig):
     """ACFRL's hyper-parameters (all [ours]: the sources publish none of them)."""
 
     sigma0: float = 1.0  #: initial exploration σ_0, in action units [ours]
-    sigma_min: float = 0.3  #: limit exploration σ_min > 0 [ours]
+    sigma_min: float = 0.25  #: limit exploration σ_min > 0 [ours]
     sigma_steps: float = 50_000.0  #: τ_σ of ``σ_t = σ_min + (σ_0 − σ_min)/(1 + t/τ_σ)`` [ours]
-    critic_lr: float = 0.1  #: α_0 of the critic and of ρ [ours]
-    critic_lr_steps: float = 20_000.0  #: τ_α [ours]
-    critic_lr_power: float = 0.6  #: κ_α ∈ (1/2, 1] [ours]
-    actor_lr: float = 0.002  #: β_0 [ours]
-    actor_lr_steps: float = 20_000.0  #: τ_β [ours]
-    actor_lr_power: float = 0.9  #: κ_β ∈ (κ_α, 1] so that β_t/α_t → 0 [ours]
-    actor_delay: int = 20_000  #: steps of critic-only learning before the actor moves [ours]
+    critic_lr: float = 0.05  #: α_0 of the critic [ours]
+    critic_lr_steps: float = 50_000.0  #: τ_α [ours]
+    critic_lr_power: float = 0.6  #: κ_α ∈ (1/2, 1) [ours]
+    critic_lambda: float = 0.5  #: λ of the critic's TD(λ) in [0, 1) [K–T; the value: ours]
     critic_knots: int = 11  #: triangular labels a rulebase input in the critic's partition [ours]
+    average_lr_scale: float = 0.01  #: ρ, s² and the activities move at this × α_t [ours]
+    actor_lr: float = 7e-4  #: β_0, per unit of the normalised TD error δ̃ [ours]
+    actor_lr_steps: float = 50_000.0  #: τ_β [ours]
+    actor_lr_power: float = 1.0  #: κ_β ∈ (κ_α, 1] so that β_t/α_t → 0 [ours]
+    actor_delay: int = 20_000  #: steps of critic-only learning before the actor moves [ours]
+    activity_floor: float = 0.05  #: smallest activity m_k in a consequent's step divisor [ours]
+    average_weight: float = 10.0  #: c of the iterate average θ̄ (step c/n), ≥ 1 [ours]
 
     def __post_init__(self) -> None:
         if not 0.0 < self.sigma_min <= self.sigma0:
@@ -102,10 +135,18 @@ class ACFRLConfig(AgentConfig):
                 "two-timescale step sizes need 1/2 < critic_lr_power < actor_lr_power <= 1, got "
                 f"{self.critic_lr_power}, {self.actor_lr_power}"
             )
-        if min(self.critic_lr, self.actor_lr, self.sigma_steps) <= 0:
-            raise ValueError("critic_lr, actor_lr and sigma_steps must be positive")
+        if min(self.critic_lr, self.actor_lr, self.sigma_steps, self.average_lr_scale) <= 0:
+            raise ValueError(
+                "critic_lr, actor_lr, sigma_steps and average_lr_scale must be positive"
+            )
         if min(self.critic_lr_steps, self.actor_lr_steps) <= 0:
             raise ValueError("critic_lr_steps and actor_lr_steps must be positive")
+        if self.average_weight < 1.0:
+            raise ValueError(f"average_weight must be at least 1, got {self.average_weight}")
+        if not 0.0 < self.activity_floor <= 1.0:
+            raise ValueError(f"activity_floor must be in (0, 1], got {self.activity_floor}")
+        if not 0.0 <= self.critic_lambda < 1.0:
+            raise ValueError(f"critic_lambda must be in [0, 1), got {self.critic_lambda}")
         if self.critic_knots < 2:
             raise ValueError(f"critic_knots must be at least 2, got {self.critic_knots}")
 
@@ -150,6 +191,16 @@ class TriangleGrid:
         return cells, values
 
 
+@dataclasses.dataclass(frozen=True)
+class _State:
+    """A memoised input vector: whether a rule fires, ``∇_θ F`` and the critic's features."""
+
+    fired: bool
+    dF: Array
+    cells: list[int]
+    values: list[float]
+
+
 class ACFRL(Agent):
     """Actor-critic fuzzy RL: a TSK actor, a Gaussian policy, an average-cost TD critic."""
 
@@ -179,38 +230,58 @@ class ACFRL(Agent):
         self._dtype = self.action_space.dtype
         self.grid = TriangleGrid(fis.lo, fis.hi, self.config.critic_knots)
         self.critic_weights = np.zeros(self.grid.size)
+        self.critic_trace = np.zeros(self.grid.size)
+        #: θ̄, the average of the actor's iterates: the policy :meth:`predict` plays
+        self.actor_average = fis.params[self.actor_index].copy()
         self.average_cost = 0.0
+        self.td_scale = 0.0
+        #: running mean of ∂F/∂θ_k, each consequent's share of the actor's activity
+        self.activity = np.zeros(len(out.terms))
         self._default = fis.outputs[0].default
-        self._no_rule = np.zeros(len(out.terms))
-        self._memo: dict[bytes, Array] = {}
+        self._memo: dict[bytes, _State] = {}
         self._memo_labels = np.empty(0)
-        self._pending: tuple[Array, float, float, Array] | None = None
-        self._next_features: tuple[Array | None, tuple[list[int], list[float]]] = (None, ([], []))
+        self._pending: tuple[_State, float, float] | None = None
 
     # -- the actor, the policy and the schedules --------------------------------------------------
-    def actor(self, x: Array) -> tuple[float, Array]:
-        """``F(x; θ)`` and ``∇_θ F`` (over :attr:`actor_index`) at one input vector.
+    def _state(self, x: Array) -> _State:
+        """What the agent needs of an input vector: ``∇_θ F`` and the critic's features.
 
-        ACFRL learns the consequents only, so ``∇_θ F(x) = ŵ(x) @ D`` (D: rule → consequent) does
-        not change during training and is memoised by input (the memo is emptied when the input
-        labels in :attr:`Agent.fis` change, and when it holds ``_MEMO_SIZE`` inputs); then
-        ``F = ∇_θ F · θ`` — the engine's ``wavg`` — or the output's default where no rule fires.
+        ACFRL learns the consequents only, so ``∇_θ F(x) = ŵ(x) @ D`` (D: rule → consequent) and
+        the features do not change during training: both are memoised by input (the memo is
+        emptied when the input labels in :attr:`Agent.fis` change, and when it holds
+        ``_MEMO_SIZE`` inputs).
         """
         fis = self.fis
         labels = fis.params[: fis.n_input_params]
-        if not np.array_equal(labels, self._memo_labels) or len(self._memo) >= _MEMO_SIZE:
+        if len(self._memo) >= _MEMO_SIZE or not np.array_equal(labels, self._memo_labels):
             self._memo.clear()
             self._memo_labels = labels.copy()
         key = x.tobytes()
-        dF = self._memo.get(key)
-        if dF is None:
+        state = self._memo.get(key)
+        if state is None:
             ev = fis.evaluate(x)
             w = ev.strengths[0]
-            dF = (w / w.sum()) @ self._rule_to_param if ev.fired[0, 0] else self._no_rule
-            self._memo[key] = dF
-        if dF is self._no_rule:
-            return self._default, dF
-        return float(dF @ fis.params[self.actor_index]), dF
+            fired = bool(ev.fired[0, 0])
+            dF = (w / w.sum()) @ self._rule_to_param if fired else np.zeros(len(self.actor_index))
+            cells, values = self.grid.features(x)
+            state = _State(fired, dF, cells, values)
+            self._memo[key] = state
+        return state
+
+    def actor(self, x: Array) -> tuple[float, Array]:
+        """``F(x; θ)`` and ``∇_θ F`` (over :attr:`actor_index`) at one input vector.
+
+        ``F = ∇_θ F · θ`` (the engine's ``wavg`` of constant consequents), or the output's
+        default where no rule fires (there ``∇_θ F = 0``).
+        """
+        state = self._state(x)
+        return self._output(state), state.dF
+
+    def _output(self, state: _State, theta: Array | None = None) -> float:
+        """``F`` with consequents ``theta`` (default: the current iterate θ)."""
+        if not state.fired:
+            return self._default
+        return float(state.dF @ (self.fis.params[self.actor_index] if theta is None else theta))
 
     def sigma(self, t: int | None = None) -> float:
         """The exploration σ_t at step ``t`` (default: the agent's current step)."""
@@ -233,29 +304,22 @@ class ACFRL(Agent):
         return np.array([min(max(u, self._lo), self._hi)], dtype=self._dtype)
 
     # -- the critic -------------------------------------------------------------------------------
-    def _features(self, x: Array) -> tuple[list[int], list[float]]:
-        """The critic's features of ``x`` (those of the last next state are reused)."""
-        cached_x, cached = self._next_features
-        if cached_x is not None and np.array_equal(cached_x, x):
-            return cached
-        return self.grid.features(x)
+    def _value(self, state: _State) -> float:
+        w = self.critic_weights
+        return sum(w[c] * v for c, v in zip(state.cells, state.values, strict=True))
 
     def differential_value(self, X: Array) -> Array:
         """The critic's ``h`` at a batch of rulebase inputs ``X[B, n_inputs]``."""
         X = np.atleast_2d(np.asarray(X, dtype=np.float64))
-        out = np.empty(len(X))
-        for b, x in enumerate(X):
-            cells, values = self.grid.features(x)
-            out[b] = self.critic_weights[cells] @ values
-        return out
+        return np.array([self._value(self._state(x)) for x in X])
 
     # -- hooks ------------------------------------------------------------------------------------
     def act(self, obs: Any) -> Array:
-        """Sample ``u ~ N(F, σ_t²)``; the env gets ``clip(u)``."""
-        x = self.inputs(obs)
-        F, dF = self.actor(x)
-        u = F + self.sigma() * float(self.rng.standard_normal())
-        self._pending = (x, F, u, dF)
+        """Sample ``u ~ N(F, σ_t²)`` (``u = F`` where no rule fires); the env gets ``clip(u)``."""
+        state = self._state(self.inputs(obs))
+        F = self._output(state)
+        u = F + self.sigma() * float(self.rng.standard_normal()) if state.fired else F
+        self._pending = (state, F, u)
         return self._action(u)
 
     def observe(
@@ -271,36 +335,53 @@ class ACFRL(Agent):
         """One average-cost TD step of the critic and one policy-gradient step of the actor."""
         if self._pending is None:
             raise RuntimeError("observe() called without a preceding act()")
-        x, F, u, dF = self._pending
+        state, F, u = self._pending
         self._pending = None
         t = self.num_timesteps
         alpha, beta = self.step_sizes(t)
         cost = -float(reward)
-        cells, values = self._features(x)
-        w = self.critic_weights
-        h = w[cells] @ values
-        h_next = 0.0
-        if not terminated:
-            next_x = self.inputs(next_obs)
-            next_cells, next_values = self.grid.features(next_x)
-            self._next_features = (next_x, (next_cells, next_values))
-            h_next = w[next_cells] @ next_values
-        delta = cost - self.average_cost + h_next - h
-        self.average_cost += alpha * (cost - self.average_cost)
-        w[cells] += alpha * delta * np.asarray(values)
-        if beta > 0.0:
-            self.fis.params[self.actor_index] -= beta * delta * (u - F) / self.sigma(t) ** 2 * dF
+        h_next = 0.0 if terminated else self._value(self._state(self.inputs(next_obs)))
+        delta = cost - self.average_cost + h_next - self._value(state)
+        slow = self.config.average_lr_scale * alpha
+        self.average_cost += slow * (cost - self.average_cost)
+        self.td_scale += slow * (delta * delta - self.td_scale)
+        self.activity += slow * (state.dF - self.activity)
+        trace = self.critic_trace
+        trace *= self.config.critic_lambda
+        for c, v in zip(state.cells, state.values, strict=True):
+            trace[c] += v
+        self.critic_weights += (alpha * delta) * trace
+        if beta > 0.0 and self.td_scale > 0.0:
+            gain = beta * delta / math.sqrt(self.td_scale) * (u - F) / self.sigma(t) ** 2
+            step = state.dF / np.maximum(self.activity, self.config.activity_floor)
+            theta = self.fis.params[self.actor_index] - gain * step
+            self.fis.params[self.actor_index] = theta
+            n = t - self.config.actor_delay + 1
+            self.actor_average += min(1.0, self.config.average_weight / n) * (
+                theta - self.actor_average
+            )
 
     def on_episode_start(self, obs: Any, info: dict[str, Any]) -> None:
         self._pending = None
-        self._next_features = (None, ([], []))
+        self.critic_trace[:] = 0.0
 
     def predict(self, obs: Any, deterministic: bool = True) -> Array:
-        """``clip(F(x))`` (``deterministic``), or a draw of the current Gaussian policy."""
-        F, _ = self.actor(self.inputs(obs))
-        if not deterministic:
-            F += self.sigma() * float(self.rng.standard_normal())
-        return self._action(F)
+        """The learned policy ``clip(F(x; θ̄))`` (``deterministic``), or a draw of the current
+        Gaussian policy around ``F(x; θ)``."""
+        state = self._state(self.inputs(obs))
+        if deterministic:
+            return self._action(self._output(state, self.actor_average))
+        F = self._output(state)
+        return self._action(F + self.sigma() * float(self.rng.standard_normal()))
+
+    def rulebase(self) -> RuleBase:
+        """The rulebase of the learned policy: the averaged consequents θ̄ written in."""
+        params = self.fis.params.copy()
+        self.fis.params[self.actor_index] = self.actor_average
+        try:
+            return self.fis.to_rulebase()
+        finally:
+            self.fis.params[:] = params
 
     def episode_metrics(self) -> dict[str, float]:
         return {
@@ -313,14 +394,21 @@ class ACFRL(Agent):
     def _arrays(self) -> dict[str, Array]:
         out = super()._arrays()
         out["critic_weights"] = self.critic_weights
+        out["activity"] = self.activity
+        out["critic_trace"] = self.critic_trace
+        out["actor_average"] = self.actor_average
         return out
 
     def _set_arrays(self, arrays: dict[str, Array]) -> None:
         super()._set_arrays(arrays)
         self.critic_weights[...] = arrays["critic_weights"]
+        self.activity[...] = arrays["activity"]
+        self.critic_trace[...] = arrays["critic_trace"]
+        self.actor_average[...] = arrays["actor_average"]
 
     def _scalars(self) -> dict[str, Any]:
-        return {"average_cost": self.average_cost}
+        return {"average_cost": self.average_cost, "td_scale": self.td_scale}
 
     def _set_scalars(self, scalars: dict[str, Any]) -> None:
         self.average_cost = float(scalars["average_cost"])
+        self.td_scale = float(scalars["td_scale"])
