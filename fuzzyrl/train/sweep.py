@@ -602,7 +602,8 @@ class _SweepReader:
         if not isinstance(node, CommentedMap) or not node:
             self.fail(("parameters",), f"parameters must be a non-empty mapping, got {node!r}")
             return []
-        found = [self.parameter(str(k), v, search) for k, v in node.items()]
+        keys = self.reader.names(("parameters",), node, "a swept key's")
+        found = [self.parameter(k, node[k], search) for k in keys]
         return [p for p in found if p is not None]
 
     def parameter(self, key: str, node: Any, search: str) -> Parameter | None:
