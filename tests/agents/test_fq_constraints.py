@@ -12,51 +12,66 @@ from fuzzyrl.train.loop import episode_seed
 
 
 def greedy_test(agent, env, episodes):
-    """Episodes of the greedy policy: how many violated the hard constraint, how many arrived."""
-    violated = arrived = 0
+    """Greedy episodes: how many broke a hard constraint, arrived, and walked on the weak floor."""
+    violated = arrived = on_floor = 0
+    weak = env.unwrapped._weak
     for i in range(episodes):
         obs, _ = env.reset(seed=episode_seed(agent.seed, i, stream=1))
-        hit = False
+        hit = floor = False
         while True:
             obs, _, terminated, truncated, info = env.step(agent.predict(obs))
             hit |= info["violation"]
+            floor |= bool(weak[obs])
             if terminated or truncated:
                 break
         violated += hit
         arrived += terminated
-    return violated, arrived
+        on_floor += floor
+    return violated, arrived, on_floor
+
+
+#: (use the constraint, the robot's load): the constrained learner light and heavy, and the
+#: same learner without the constraint.
+CASES = [(True, 0.0), (False, 0.0), (True, 80.0)]
 
 
 @pytest.fixture(scope="module")
 def trained():
-    env = gym.make("fuzzyrl/FuzzyNavigation-v0")
-    n_s, n_a = env.observation_space.n, env.action_space.n
     out = {}
-    for use in (True, False):
+    for use, load in CASES:
+        env = gym.make("fuzzyrl/FuzzyNavigation-v0", load=load)
+        n_s, n_a = env.observation_space.n, env.action_space.n
         agent = FQConstraints(n_s, n_a, seed=0, config=FQConstraintsConfig(use_constraint=use))
         agent.learn(env, total_episodes=600)
-        out[use] = agent
-    return env, out
+        out[use, load] = env, agent
+    return out
 
 
 def test_the_greedy_policy_never_violates_the_hard_constraint(trained):
-    env, agents = trained
-    violated, arrived = greedy_test(agents[True], env, 1000)
+    env, agent = trained[True, 0.0]
+    violated, arrived, on_floor = greedy_test(agent, env, 1000)
     assert violated == 0
     assert arrived == 1000  # and it still reaches the door's vicinity every time
+    assert on_floor > 100  # a light robot may take the detour over the weak floor
 
 
 def test_without_the_constraint_the_same_learner_violates_it(trained):
-    env, agents = trained
-    violated, arrived = greedy_test(agents[False], env, 1000)
+    env, agent = trained[False, 0.0]
+    violated, arrived, _ = greedy_test(agent, env, 1000)
     assert arrived == 1000
     assert violated > 500  # the shortest way runs through the hazard
 
 
+def test_a_heavy_robot_keeps_off_the_weak_floor(trained):
+    # "the load must not be substantially heavier than w": 80 > 1.2 · 50, so μ_W = 0 there
+    env, agent = trained[True, 80.0]
+    violated, arrived, on_floor = greedy_test(agent, env, 1000)
+    assert violated == 0 and on_floor == 0 and arrived == 1000
+
+
 def test_fq_values_are_capped_by_the_constraint(trained):
-    env, agents = trained
+    env, agent = trained[True, 0.0]
     u = env.unwrapped
-    agent = agents[True]
     for cell in range(u.observation_space.n):
         assert (agent.FQ[cell] <= u.constraint(cell) + 1e-12).all()
     # moves into the hazard's core keep FQ = 0; the detour has value

@@ -64,3 +64,17 @@ def test_door_choice_moves_the_goal():
     assert env.goal_membership(np.array([10, 3])) == 0.0
     with pytest.raises(ValueError, match="door"):
         FuzzyNavigationEnv(door=2)
+
+
+def test_the_load_constraint_on_the_weak_floor():
+    light, heavy = FuzzyNavigationEnv(load=20.0), FuzzyNavigationEnv(load=80.0)
+    assert light.load_membership(50.0) == 1.0
+    assert light.load_membership(55.0) == pytest.approx(0.5)  # 10 % over w of a 20 % tolerance
+    assert light.load_membership(60.0) == 0.0
+    cell = 0 * 11 + 2  # (2, 0): east leads onto the weak floor at (3, 0)
+    assert light.constraint(cell)[1] == 1.0 and heavy.constraint(cell)[1] == 0.0
+    assert heavy.constraint(cell)[0] == 1.0  # north, (2, 1), is ordinary floor
+    heavy.reset(seed=0)
+    heavy._cell = cell
+    _, _, _, _, info = heavy.step(1)
+    assert info["overload"] and info["violation"] and not info["hazard"]
