@@ -11,7 +11,7 @@ env: fuzzyrl/CartPoleContinuous-v0
 env_kwargs: {max_episode_steps: 100000}
 agent: garic
 rulebase: ../rulebases/cartpole_garic.yaml
-detune: {low: 0.05, high: 0.2, jitter: 0.3}     # consequents shrunk: every seed fails < 100 steps
+detune: {low: 0.02, high: 0.1, jitter: 0.3}     # consequents shrunk: every seed fails < 100 steps
 config:
   observation: [x, x_dot, theta, theta_dot]     # the env's observation order
 seeds: 3

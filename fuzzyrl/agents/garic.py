@@ -487,8 +487,8 @@ class _TriangleLMOMKernel:
 def detune(
     rulebase: RuleBase,
     seed: int,
-    low: float = 0.05,
-    high: float = 0.2,
+    low: float = 0.02,
+    high: float = 0.1,
     jitter: float = 0.3,
 ) -> RuleBase:
     """A copy whose consequent labels are shrunk by factors drawn from the seed [ours].

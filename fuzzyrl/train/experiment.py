@@ -7,7 +7,8 @@ An experiment file (YAML; every key but ``env``, ``agent`` and ``rulebase`` opti
     env_kwargs: {max_episode_steps: 100000}
     agent: garic                           # a name of fuzzyrl.agents.AGENTS
     rulebase: rulebases/cartpole_garic.yaml   # relative to this file, else a shipped rulebase
-    detune: {low: 0.0, high: 0.2}          # start from a seed-detuned copy (garic.detune)
+    operators: {conjunction: min}          # override the rulebase's operators (an ablation)
+    detune: {low: 0.02, high: 0.1}          # start from a seed-detuned copy (garic.detune)
     config: {eta: 0.05, observation: [x, x_dot, theta, theta_dot]}   # the agent's config fields
     seeds: 3                               # a count (0, 1, 2) or a list of seeds
     max_trials: 50                         # = total_episodes; or total_steps (or both), or
@@ -36,6 +37,7 @@ Every file is written atomically (:mod:`fuzzyrl.train.atomic`).
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import time
@@ -57,6 +59,7 @@ EXPERIMENT_KEYS = (
     "env_kwargs",
     "agent",
     "rulebase",
+    "operators",
     "detune",
     "config",
     "seeds",
@@ -85,6 +88,7 @@ class Experiment:
     agent: str
     rulebase: Path
     env_kwargs: dict[str, Any] = field(default_factory=dict)
+    operators: dict[str, Any] = field(default_factory=dict)
     detune: dict[str, float] | None = None
     config: dict[str, Any] = field(default_factory=dict)
     seeds: list[int] = field(default_factory=lambda: [0])
@@ -104,9 +108,13 @@ class Experiment:
         return gym.make(self.env, **self.env_kwargs)
 
     def load_rulebase(self) -> RuleBase:
+        """The rulebase file, with the experiment's operator overrides."""
         from fuzzyrl import load_rulebase
 
-        return load_rulebase(self.rulebase)
+        rb = load_rulebase(self.rulebase)
+        if self.operators:
+            rb = rb.replace(operators=dataclasses.replace(rb.operators, **self.operators))
+        return rb
 
 
 class _Checker:
@@ -320,6 +328,11 @@ def _read_budget(chk: _Checker, doc: Any, exp: Experiment) -> None:
 
 
 def _read_options(chk: _Checker, doc: Any, exp: Experiment) -> None:
+    from fuzzyrl.fuzzy.model import Operators
+
+    fields = tuple(f.name for f in dataclasses.fields(Operators))
+    if "operators" in doc and chk.keys(("operators",), doc["operators"], fields, "operators"):
+        exp.operators = dict(doc["operators"])
     if "detune" in doc and chk.keys(
         ("detune",), doc["detune"], ("low", "high", "jitter"), "detune"
     ):

@@ -19,7 +19,7 @@ env: fuzzyrl/CartPoleContinuous-v0
 env_kwargs: {max_episode_steps: 200}
 agent: garic
 rulebase: cartpole_garic.yaml
-detune: {low: 0.05, high: 0.2}
+detune: {low: 0.02, high: 0.1}
 config:
   observation: [x, x_dot, theta, theta_dot]
   eta: 0.3
@@ -47,7 +47,7 @@ def _write(tmp_path: Path, text: str, name: str = "exp.yaml") -> Path:
         (("env: fuzzyrl/CartPoleContinuous-v0", "env: fuzzyrl/CartPoleContinous-v0"), 2, 6,
          "unknown env id 'fuzzyrl/CartPoleContinous-v0' — did you mean"),
         (("rulebase: cartpole_garic.yaml", "rulebase: nowhere.yaml"), 5, 11, "no rulebase 'nowhere.yaml'"),  # noqa: E501
-        (("detune: {low: 0.05, high: 0.2}", "detune: {low: 0.05, hihg: 0.2}"), 6, 21,
+        (("detune: {low: 0.02, high: 0.1}", "detune: {low: 0.02, hihg: 0.1}"), 6, 21,
          "unknown key 'hihg' in detune — did you mean 'high'?"),
         (("checkpoint_every: {episodes: 2}", "checkpoint_every: {every: 2}"), 12, 20,
          "unknown key 'every' in checkpoint_every"),

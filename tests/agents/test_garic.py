@@ -1,0 +1,175 @@
+"""GARIC (Berenji & Khedkar 1992): its equations, the fast kernel, detuning and learning."""
+
+from __future__ import annotations
+
+import dataclasses
+from types import SimpleNamespace
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import envs  # noqa: F401 - registers the fuzzyrl/* ids
+from fuzzyrl import load_rulebase, rulebase_path
+from fuzzyrl.agents import GARIC, GARICConfig
+from fuzzyrl.agents.garic import _CENTRE_SPREAD, _TriangleLMOMKernel, detune, trials_to_success
+from fuzzyrl.train.loop import episode_seed
+
+OBS = ("x", "x_dot", "theta", "theta_dot")
+
+
+@pytest.fixture(scope="module")
+def base():
+    return load_rulebase(rulebase_path("cartpole_garic"))
+
+
+def _env(horizon: int = 100_000) -> gym.Env:
+    return gym.make("fuzzyrl/CartPoleContinuous-v0", max_episode_steps=horizon)
+
+
+def _agent(rb, seed: int = 0, **config) -> GARIC:
+    env = _env()
+    cfg = GARICConfig(observation=OBS, **config)
+    return GARIC(rb, env.observation_space, env.action_space, seed=seed, config=cfg)
+
+
+def _balance(agent: GARIC, steps: int, seed: int) -> int:
+    """Steps the deterministic ASN keeps the pole up (at most ``steps``)."""
+    env = _env(steps)
+    obs, _ = env.reset(seed=seed)
+    for t in range(1, steps + 1):
+        obs, _, terminated, truncated, _ = env.step(agent.predict(obs, deterministic=True))
+        if terminated:
+            return t
+        if truncated:
+            break
+    return steps
+
+
+def _states(n: int, rng: np.random.Generator) -> np.ndarray:
+    X = rng.uniform([-0.25, -2.5, -2.6, -3.5], [0.25, 2.5, 2.6, 3.5], (n, 4))
+    X[: n // 3, :2] *= 0.05  # near upright, where the VS rules fire
+    return X
+
+
+@pytest.mark.parametrize("conjunction", ["softmin", "min"])
+def test_kernel_equals_the_engine_and_follows_in_place_updates(base, conjunction) -> None:
+    rb = base.replace(operators=dataclasses.replace(base.operators, conjunction=conjunction))
+    fis = rb.compile()
+    kernel = _TriangleLMOMKernel.build(fis)
+    assert kernel is not None
+    rng = np.random.default_rng(0)
+    for step in range(2):
+        for x in _states(300, rng):
+            g = fis.gradient(x[None, :])
+            F, dF = kernel(x)
+            assert F == pytest.approx(g.outputs[0, 0], abs=1e-12)
+            np.testing.assert_allclose(dF, g.d_params[0, 0], atol=1e-10)
+            mu, w = kernel.features(x)
+            np.testing.assert_allclose(w, g.strengths[0], atol=1e-12)
+            np.testing.assert_allclose(mu, g.memberships[0], atol=1e-12)
+        fis.params += rng.uniform(0.0, 0.01, fis.params.size) * (step + 1)  # feet move apart
+        fis.params[1::3] -= 0.005
+
+
+def test_kernel_is_not_used_where_it_does_not_apply(base) -> None:
+    rb = base.replace(operators=dataclasses.replace(base.operators, conjunction="product"))
+    assert _TriangleLMOMKernel.build(rb.compile()) is None
+    agent = _agent(rb)
+    obs = np.array([0.1, -0.2, 0.05, 0.3], np.float32)
+    g = agent.fis.gradient(agent.inputs(obs)[None, :])
+    assert agent.predict(obs)[0] == pytest.approx(np.float32(g.outputs[0, 0]))
+
+
+def test_an_asn_step_is_taken_in_centre_and_spreads_and_keeps_labels_valid(base) -> None:
+    agent = _agent(base, eta=0.1, eta_antecedent=0.02)
+    fis = agent.fis
+    before = fis.params.copy()
+    rng = np.random.default_rng(1)
+    dF = rng.normal(size=fis.params.size)
+    agent._update_asn(0.5, dF)
+    sl = fis.param_index("force", "PL")  # (a, b, c) = (c_C − s_L, c_C, c_C + s_R)
+    ga, gb, gc = dF[sl]
+    rate = 0.1 * 20.0**2 / 20.0  # eta · W_force² / W_force
+    a0, b0, c0 = before[sl]
+    a1, b1, c1 = fis.params[sl]
+    assert b1 - b0 == pytest.approx(0.5 * rate * (ga + gb + gc))  # Δc_C
+    assert (b1 - a1) - (b0 - a0) == pytest.approx(0.5 * rate * -ga)  # Δs_L
+    assert (c1 - b1) - (c0 - b0) == pytest.approx(0.5 * rate * gc)  # Δs_R
+    np.testing.assert_allclose(
+        np.array([ga, gb, gc]) @ _CENTRE_SPREAD, [2 * ga + gb + gc, ga + gb + gc, ga + gb + 2 * gc]
+    )
+    # a huge step cannot invert a label: spreads are clipped at min_spread × the range width
+    agent._update_asn(1e6, dF)
+    P = fis.params.reshape(-1, 3)
+    assert (P[:, 1] - P[:, 0] >= 0.001 * 0.42 - 1e-12).all()
+    assert (P[:, 2] - P[:, 1] >= 0.001 * 0.42 - 1e-12).all()
+
+
+def test_internal_reinforcement_and_aen_updates_are_the_papers(base) -> None:
+    agent = _agent(base, beta=0.2, beta_h=0.05, gamma=0.9, eta=0.0, eta_antecedent=0.0)
+    obs = np.array([0.1, 0.2, 0.05, -0.1], np.float32)
+    nxt = np.array([0.11, 0.25, 0.04, -0.2], np.float32)
+
+    def value(o):
+        u = agent._aen_input(agent.inputs(o))
+        return agent._value(u, agent._hidden(u)), u, agent._hidden(u)
+
+    for terminated, truncated in [(False, False), (False, True), (True, False)]:
+        agent.on_episode_start(obs, {})
+        assert agent._r_hat == 0.0  # r̂ = 0 at the start of a trial
+        agent.act(obs)
+        v, u, y = value(obs)
+        v1, _, _ = value(nxt)
+        a, b, c = agent.aen_a.copy(), agent.aen_b.copy(), agent.aen_c.copy()
+        agent.observe(obs, None, 0.0, nxt, terminated, truncated, {"failure": terminated})
+        r_hat = -1.0 - v if terminated else 0.9 * v1 - v  # truncation bootstraps
+        assert agent._r_hat == pytest.approx(r_hat)
+        np.testing.assert_allclose(agent.aen_b, b + 0.2 * r_hat * u)
+        np.testing.assert_allclose(agent.aen_c, c + 0.2 * r_hat * y)
+        np.testing.assert_allclose(
+            agent.aen_a, a + 0.05 * r_hat * np.outer(y * (1 - y) * np.sign(c), u)
+        )
+    # SAM: σ = sigma_scale · exp(−r̂), r̂ clipped to [−1, 1]
+    agent._r_hat = 0.3
+    assert agent._sigma() == pytest.approx(agent.config.sigma_scale * np.exp(-0.3))
+    agent._r_hat = -7.0
+    assert agent._sigma() == pytest.approx(agent.config.sigma_scale * np.e)
+
+
+def test_without_the_aen_the_internal_reinforcement_is_the_failure_signal(base) -> None:
+    agent = _agent(base, use_aen=False)
+    obs = np.zeros(4, np.float32)
+    aen = agent.aen_b.copy()
+    for terminated, expected in [(False, 0.0), (True, -1.0)]:
+        agent.act(obs)
+        agent.observe(obs, None, 1.0, obs, terminated, False, {"failure": terminated})
+        assert agent._r_hat == expected
+    np.testing.assert_array_equal(agent.aen_b, aen)
+
+
+def test_the_shipped_base_balances_and_every_detuned_base_fails_within_100_steps(base) -> None:
+    agent = _agent(base)
+    assert _balance(agent, 5_000, seed=episode_seed(0, 0)) == 5_000
+    for seed in range(10):
+        detuned = _agent(detune(base, seed), seed=seed)
+        assert _balance(detuned, 1_000, seed=episode_seed(seed, 0)) < 100, seed
+    assert detune(base, 3) == detune(base, 3) and detune(base, 3) != detune(base, 4)
+
+
+def test_trials_to_success_counts_failures_before_the_first_full_trial() -> None:
+    def rec(length: int, failure: bool) -> SimpleNamespace:
+        return SimpleNamespace(length=length, failure=failure)
+
+    assert trials_to_success([rec(100, False)], 100) == 0
+    assert trials_to_success([rec(30, True), rec(12, True), rec(100, False)], 100) == 2
+    assert trials_to_success([rec(30, True), rec(50, False)], 100) is None  # budget cut
+
+
+def test_config_is_checked(base) -> None:
+    with pytest.raises(ValueError, match="dv_dF"):
+        GARICConfig(dv_dF="exact")
+    env = _env()
+    config = GARICConfig(observation=("x", "x_dot", "theta"))
+    with pytest.raises(ValueError, match="theta_dot not among the observation"):
+        GARIC(base, env.observation_space, env.action_space, config=config)
