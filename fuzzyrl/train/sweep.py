@@ -38,7 +38,8 @@ trials' ``result.json`` files alone, so both give the same files:
 * ``OUT/trials.csv`` — a row a trial: its id, the point, the seed and the final metrics;
 * ``OUT/summary.csv`` — a row a point: for each metric the mean over seeds and the half-width of
   its 95 % confidence interval (Student t with n − 1 degrees of freedom), also printed as a table;
-* ``OUT/learning_curves.png`` — episode return against steps, mean ± std across seeds a point.
+* ``OUT/learning_curves.png`` — episode return per episode, mean ± std over the seeds, a line a
+  point.
 
 A bad sweep file is reported like a bad rulebase: a :class:`~fuzzyrl.errors.RulebaseError` of
 located problems (unknown keys with the nearest valid one, values of the wrong kind, dotted keys
@@ -250,19 +251,14 @@ def _run_experiment(trial: Trial) -> tuple[dict[str, float], float]:
     return {k: float(v) for k, v in metrics.items()}, float(seconds)
 
 
-def _curve_of(directory: Path) -> tuple[np.ndarray, np.ndarray] | None:
-    """(steps at each episode's end, the episode's return) of a finished run from its
-    ``metrics.csv`` (:class:`~fuzzyrl.train.callbacks.CSVLogger`), if it has one."""
+def _returns_of(directory: Path) -> list[float]:
+    """The episode returns of a finished run, in order, from its ``metrics.csv``
+    (:class:`~fuzzyrl.train.callbacks.CSVLogger`); empty if it has none."""
     path = directory / "metrics.csv"
     if not path.exists():
-        return None
+        return []
     with open(path, newline="") as fh:
-        rows = list(csv.DictReader(fh))
-    if not rows or "steps" not in rows[0] or "return" not in rows[0]:
-        return None
-    steps = np.array([float(r["steps"]) for r in rows])
-    returns = np.array([float(r["return"]) for r in rows])
-    return steps, returns
+        return [float(row["return"]) for row in csv.DictReader(fh) if row.get("return")]
 
 
 # -- trials ---------------------------------------------------------------------------------
@@ -477,38 +473,33 @@ def _mean_pm(mean: float, half: float) -> str:
     return f"{mean:.4g}" if math.isnan(half) else f"{mean:.4g} ± {half:.2g}"
 
 
-def _common_curve(curves: list[tuple[np.ndarray, np.ndarray]]) -> tuple[np.ndarray, np.ndarray]:
-    """The seeds' curves on one step grid: at each step the return of the last episode that had
-    ended by then, over the steps every seed covers; returns (grid, [n_seeds, n_grid])."""
-    start = max(s[0] for s, _ in curves)
-    stop = min(s[-1] for s, _ in curves)
-    grid = np.linspace(start, stop, 200) if stop > start else np.array([stop])
-    values = np.stack([r[np.searchsorted(s, grid, side="right") - 1] for s, r in curves])
-    return grid, values
-
-
 def _plot_curves(path: Path, groups: Mapping[str, list[tuple[Trial, dict[str, Any]]]]) -> None:
-    """Mean ± std of the episode return across seeds, a line a point (skipped without curves)."""
+    """Episode return per episode, mean ± std over the seeds (those that ran that episode), a
+    line a point (:func:`fuzzyrl.train.curves.curve_stats`); skipped when no run logged any."""
     from matplotlib.figure import Figure
+
+    from fuzzyrl.train.curves import curve_stats
 
     fig = Figure(figsize=(7, 4.5), layout="constrained")
     ax = fig.subplots()
     drawn = False
     for members in groups.values():
-        curves = [c for t, _ in members if (c := _curve_of(Path(t.directory))) is not None]
-        if not curves:
+        runs = [r for t, _ in members if (r := _returns_of(Path(t.directory)))]
+        if not runs:
             continue
-        grid, values = _common_curve(curves)
-        mean, std = values.mean(axis=0), values.std(axis=0)
+        mean, std, count = curve_stats(runs)
+        episode = np.arange(1, mean.size + 1)
         point = members[0][0].point
         label = ", ".join(f"{k}={_short(v)}" for k, v in point.items())
-        (line,) = ax.plot(grid, mean, label=f"{label} (n={len(curves)})")
-        ax.fill_between(grid, mean - std, mean + std, color=line.get_color(), alpha=0.2)
+        (line,) = ax.plot(episode, mean, label=f"{label} (n={len(runs)})")
+        ax.fill_between(
+            episode, mean - std, mean + std, where=count > 1, color=line.get_color(), alpha=0.2
+        )
         drawn = True
     if not drawn:
         return
-    ax.set_xlabel("steps")
-    ax.set_ylabel("episode return (mean ± std across seeds)")
+    ax.set_xlabel("episode")
+    ax.set_ylabel("episode return (mean ± std over seeds)")
     ax.legend(fontsize="small")
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=100)
