@@ -316,7 +316,8 @@ class _Output:
         if self.defuzzifier in GRID_DEFUZZIFIERS:
             T = self.T if theta.ndim == 1 else self.grid_terms(theta)
             B = X.shape[0]
-            chunk = max(1, _GRID_CHUNK_ELEMENTS // (T.shape[-1] * len(self.rules)))
+            sets = len(self.used_terms) if self.grouped else len(self.rules)  # I is [B, sets, G]
+            chunk = max(1, _GRID_CHUNK_ELEMENTS // (T.shape[-1] * sets))
             ys, fs = [], []
             for s in range(0, B, chunk):
                 _, I = self._implicated(w[s : s + chunk], T if T.ndim == 2 else T[s : s + chunk])
@@ -564,6 +565,11 @@ class CompiledFIS:
         )
         self._any_or = bool(self.is_or.any())
         self._full_slots = bool(self.used.all())
+        # 'and' rules under min/product without hedges: strengths slot by slot from rule-major
+        # gathers of the transposed memberships, without the [B, R, S] slot array
+        self._slotwise = (
+            self.conjunction in ("min", "product") and not self._has_hedges and not self._any_or
+        )
         self._weighted = bool((self.weights != 1.0).any())
         # slot → term scatter matrix for gradients, [R*S, n_terms + 1]
         self._scatter = np.zeros((self.n_rules * S, self.n_terms + 1))
@@ -687,13 +693,25 @@ class CompiledFIS:
             w = np.where(self.is_or, d, w)
         return w
 
+    def _rule_strengths(self, M: Array) -> Array:
+        """Rule strengths before rule weights, [B, R], from the memberships."""
+        if not self._slotwise:
+            return self._strengths(self._slots(M))
+        Mt = M.T if self._full_slots else np.concatenate([M.T, np.ones((1, M.shape[0]))])
+        Mt = np.ascontiguousarray(Mt)
+        op = np.minimum if self.conjunction == "min" else np.multiply
+        w = Mt.take(self.ant_idx[:, 0], axis=0)
+        for s in range(1, self.n_slots):
+            op(w, Mt.take(self.ant_idx[:, s], axis=0), out=w)
+        return w.T
+
     def _weigh(self, w: Array) -> Array:
         return w * self.weights if self._weighted else w
 
     def _forward(self, Xp: Array, theta: Array) -> tuple[Array, Array, Array, Array]:
         """Memberships, strengths, outputs and fired mask of prepared inputs."""
         M = self.memberships(Xp, theta)
-        w = self._weigh(self._strengths(self._slots(M)))
+        w = self._weigh(self._rule_strengths(M))
         if self.n_outputs == 1:
             y, f = self.outputs[0].evaluate(theta, Xp, w)
             return M, w, y[:, None], f[:, None]
@@ -707,7 +725,7 @@ class CompiledFIS:
         """Rule strengths [B, R] (or [R] for a single state)."""
         Xp, single = self._prepare(X)
         M = self.memberships(Xp, self._theta(params, len(Xp)))
-        w = self._weigh(self._strengths(self._slots(M)))
+        w = self._weigh(self._rule_strengths(M))
         return w[0] if single else w
 
     def evaluate(self, X, params=None) -> Evaluation:
