@@ -1,0 +1,205 @@
+"""GARIC-Q and MULTI-GARIC-Q: the fq equations by hand, selection, societies, persistence."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium import spaces
+
+import envs  # noqa: F401 - registers fuzzyrl/CartPoleContinuous-v0
+from fuzzyrl import load_rulebase, rulebase_path
+from fuzzyrl.agents import agent_class
+from fuzzyrl.agents.garic_q import GARICQ, GARICQConfig, MultiGARICQ
+from fuzzyrl.train.callbacks import Callback
+from fuzzyrl.train.loop import run
+
+OBS = ("x", "x_dot", "theta", "theta_dot")
+
+#: one input, two rules: with min and one antecedent, α = (μ_LO, μ_HI) = (1 − x, x) on [0, 1]
+TWO_RULES = """
+name: two
+inputs:
+  x:
+    range: [0, 1]
+    terms: {LO: triangle -1 0 1, HI: triangle 0 1 2}
+outputs:
+  u:
+    range: [-1, 1]
+    terms: {NEG: triangle -1.5 -1 -0.5, POS: triangle 0.5 1 1.5}
+operators: {conjunction: min, defuzzifier: lmom}
+rules:
+  - if x is LO then u is NEG
+  - if x is HI then u is POS
+"""
+
+
+def cartpole(horizon: int) -> gym.Env:
+    return gym.make("fuzzyrl/CartPoleContinuous-v0", max_episode_steps=horizon)
+
+
+def shipped(name: str):
+    return load_rulebase(rulebase_path(name))
+
+
+def mirrored(rb, scale: float):
+    """The base with every force label mirrored and scaled: it pushes the wrong way."""
+    out = rb.outputs[0]
+    return rb.with_term_params(
+        {(out.name, t.name): tuple(-scale * v for v in reversed(t.params)) for t in out.terms}
+    )
+
+
+def two_rule_society(**cfg) -> GARICQ:
+    rb = load_rulebase("two.yaml", text=TWO_RULES)
+    obs = spaces.Box(0.0, 1.0, (1,), np.float32)
+    act = spaces.Box(-1.0, 1.0, (1,), np.float32)
+    config = GARICQConfig(**{"eta": 0.0, "eta_antecedent": 0.0, "temperature": 0.002, **cfg})
+    agent = GARICQ(rb, obs, act, seed=0, config=config, society=[rb])
+    agent.fq(0)[:] = [-0.2, -0.4]  # FQ_0(0.25) = -0.25, FQ_0(0.5) = -0.3
+    agent.fq(1)[:] = [-0.9, 0.5]  # FQ_1(0.25) = -0.55, FQ_1(0.5) = -0.2
+    return agent
+
+
+def test_fq_values_and_their_update_by_hand():
+    agent = two_rule_society(q_beta=0.5, q_gamma=0.99, q_lambda=0.8)
+    x, y = np.array([0.25]), np.array([0.5])
+    np.testing.assert_allclose(agent.values(agent.strengths(x)), [-0.25, -0.55])
+    agent.on_episode_start(x, {})
+    agent.act(x)  # T = 0.002: agent 0 wins (FQ -0.25 against -0.55)
+    assert agent.wins.tolist() == [1, 0]
+    agent.observe(x, None, 0.0, y, False, False, {"failure": False})
+    # V(y) = max(-0.3, -0.2) = -0.2 (agent 1's); ΔFQ = 0.5 (0 + 0.99·(-0.2) - (-0.25)) = 0.026
+    # Δfq_i = λ ρ_i ΔFQ with ρ = (0.75, 0.25) (α at x), λ = 0.8
+    delta = 0.5 * (0.99 * -0.2 + 0.25)
+    np.testing.assert_allclose(agent.fq(0), [-0.2 + 0.8 * 0.75 * delta, -0.4 + 0.8 * 0.25 * delta])
+    np.testing.assert_allclose(agent.fq(1), [-0.9, 0.5])  # the loser learns nothing
+
+
+@pytest.mark.parametrize(
+    ("terminated", "truncated", "target"),
+    [(True, False, -1.0), (False, True, 0.99 * -0.2)],  # failure: V(y) = 0; horizon: bootstrap
+)
+def test_failure_does_not_bootstrap_and_the_horizon_does(terminated, truncated, target):
+    agent = two_rule_society(q_beta=0.5, q_gamma=0.99)
+    x, y = np.array([0.25]), np.array([0.5])
+    agent.on_episode_start(x, {})
+    agent.act(x)
+    agent.observe(x, None, 0.0, y, terminated, truncated, {"failure": terminated})
+    delta = 0.5 * (target + 0.25)
+    np.testing.assert_allclose(agent.fq(0), [-0.2 + 0.75 * delta, -0.4 + 0.25 * delta])
+
+
+def test_a_structures_agents_are_evaluated_as_one_population():
+    rb = shipped("cartpole_garic")
+    society = [shipped("cartpole_garic_angle9"), shipped("cartpole_garic_5label")]
+    env = cartpole(100)
+    agent = GARICQ(
+        rb,
+        env.observation_space,
+        env.action_space,
+        config=GARICQConfig(observation=OBS),
+        society=society,
+    )
+    assert agent.K == 3 and len(agent._groups) == 3  # three rule sets: three structures
+    perturbed = GARICQ(
+        rb, env.observation_space, env.action_space, config=GARICQConfig(observation=OBS)
+    )
+    assert perturbed.K == 5 and len(perturbed._groups) == 1  # K perturbations: one engine call
+    assert not np.allclose(perturbed.members[0].fis.params, perturbed.members[1].fis.params)
+    obs = np.array([0.3, -0.2, 0.05, 0.4], dtype=np.float32)
+    for a in (agent, perturbed):
+        alpha = a.strengths(obs)
+        for k, m in enumerate(a.members):
+            np.testing.assert_allclose(a._alpha_of(alpha, k), m.fis.strengths(m.inputs(obs)))
+
+
+class _Winners(Callback):
+    wants_steps = True
+
+    def __init__(self):
+        self.winners: list[int] = []
+
+    def on_step(self, state):
+        self.winners.append(state.agent._step[0])
+
+
+def test_selection_concentrates_on_the_clearly_better_agent():
+    # the tuned 13-rule base among four copies pushing the wrong way (mirrored force labels,
+    # scaled 0.25 … 1); ASNs frozen so that "better" stays true; T decays 0.9995 a step
+    rb = shipped("cartpole_garic")
+    env = cartpole(1000)
+    cfg = GARICQConfig(observation=OBS, eta=0.0, eta_antecedent=0.0, temperature_decay=0.9995)
+    society = [mirrored(rb, s) for s in (0.25, 0.5, 0.75, 1.0)]
+    agent = GARICQ(rb, env.observation_space, env.action_space, 0, cfg, society=society)
+    track = _Winners()
+    run(agent, env, total_steps=6000, progress_bar=False, callbacks=track)
+    w = np.array(track.winners)
+    assert (w[:1000] == 0).mean() < 0.5  # it starts undecided ...
+    assert (w[5000:6000] == 0).mean() >= 0.9  # ... and after 5000 steps the tuned agent rules
+
+
+def _run_resumed(cls, society, tmp_path):
+    env = cartpole(80)
+    cfg = cls.config_class(observation=OBS, agents=3)
+    rb = shipped("cartpole_garic")
+    agent = cls(rb, env.observation_space, env.action_space, seed=3, config=cfg, society=society)
+    run(agent, env, total_episodes=3, progress_bar=False)
+    agent.save(tmp_path / "a.zip")
+    loaded = cls.load(tmp_path / "a.zip")
+    tail = [run(a, env, total_episodes=2, progress_bar=False) for a in (agent, loaded)]
+    return agent, loaded, tail
+
+
+@pytest.mark.parametrize("cls", [GARICQ, MultiGARICQ])
+@pytest.mark.parametrize("heterogeneous", [False, True])
+def test_save_load_resumes_exactly(cls, heterogeneous, tmp_path):
+    society = [shipped("cartpole_garic_5label")] if heterogeneous else None
+    agent, loaded, (a, b) = _run_resumed(cls, society, tmp_path)
+    assert [(r.length, r.ret, r.extra) for r in a] == [(r.length, r.ret, r.extra) for r in b]
+    assert loaded.K == agent.K
+    for k in range(agent.K):
+        np.testing.assert_array_equal(agent.members[k].fis.params, loaded.members[k].fis.params)
+        np.testing.assert_array_equal(agent.fq(k), loaded.fq(k))
+    np.testing.assert_array_equal(agent.wins, loaded.wins)
+
+
+@pytest.mark.parametrize("name", ["garic_q", "multi_garic_q"])
+def test_only_the_winner_learns_in_garic_q_every_asn_in_multi_garic_q(name):
+    env = cartpole(200)
+    cls = agent_class(name)  # both run from the registry, configured from a mapping
+    cfg = cls.config_class.from_dict({"observation": list(OBS), "agents": 3, "temperature": 0.002})
+    agent = cls(shipped("cartpole_garic"), env.observation_space, env.action_space, 1, cfg)
+    for k in (1, 2):
+        agent.fq(k)[:] = -5.0  # agent 0 wins every decision
+    start = [m.fis.params.copy() for m in agent.members]
+    records = run(agent, env, total_steps=300, progress_bar=False)
+    assert agent.wins.tolist() == [300, 0, 0]
+    assert all(r.extra["share_0"] == 1.0 for r in records)
+    moved = [not np.array_equal(m.fis.params, p) for m, p in zip(agent.members, start, strict=True)]
+    shared = [m.aen_b is agent.members[0].aen_b for m in agent.members[1:]]
+    if name == "garic_q":  # own AENs; the losers learn nothing
+        assert moved == [True, False, False] and shared == [False, False]
+    else:  # one AEN; the losers' ASNs learn from the winner's transitions
+        assert moved == [True, True, True] and shared == [True, True]
+
+
+def test_multi_garic_q_needs_one_aen_input():
+    env = cartpole(100)
+    with pytest.raises(ValueError, match="shares one AEN"):
+        MultiGARICQ(
+            shipped("cartpole_garic"),
+            env.observation_space,
+            env.action_space,
+            config=GARICQConfig(observation=OBS),
+            society=[shipped("cartpole_garic_angle9")],
+        )
+
+
+def test_the_temperature_schedule():
+    agent = two_rule_society(temperature=0.5, temperature_decay=0.5, temperature_min=0.1)
+    temps = []
+    for t in range(4):
+        agent.num_timesteps = t
+        temps.append(agent.temperature())
+    assert temps == [0.5, 0.25, 0.125, 0.1]
