@@ -301,3 +301,13 @@ def test_nothing_but_the_ray_backend_imports_ray() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+@pytest.mark.parametrize(
+    ("seeds", "expected"),
+    [("", (0, 1, 2)), ("n_seeds: 2\n", (0, 1)), ("seeds: [7, 3]\n", (7, 3))],
+)
+def test_seeds_default_to_the_experiments(folder: Path, seeds: str, expected: tuple) -> None:
+    text = f"experiment: experiment.yaml\nparameters: {{config.eta: [1.0]}}\n{seeds}"
+    sweep = load_sweep(_write(folder / "seeds.yaml", text))
+    assert sweep.seeds == expected and [t.seed for t in sweep.trials()] == list(expected)
