@@ -29,7 +29,7 @@ from fuzzyrl.train.sweep import (
 
 ROOT = Path(__file__).resolve().parents[2]
 
-#: a trial: GARIC on the continuous cart-pole for a few hundred steps (about a second).
+#: a trial: GARIC on the continuous cart-pole for 1500 steps (about a second).
 EXPERIMENT = """\
 env: fuzzyrl/CartPoleContinuous-v0
 agent: garic
@@ -37,7 +37,7 @@ rulebase: cartpole_garic.yaml
 config:
   observation: [x, x_dot, theta, theta_dot]
 seeds: 3
-total_steps: 400
+total_steps: 1500
 """
 
 #: 2 points × 2 seeds.
