@@ -79,6 +79,18 @@ def test_truncation_bootstraps_termination_does_not():
         assert agent.q[0, 1] - 1e-9 == pytest.approx(expected)
 
 
+def test_boltzmann_exploration_is_per_rule():
+    agent = make(exploration="boltzmann", temperature=1.0)
+    agent.q[:] = [[0.0, np.log(3.0), -np.inf], [np.log(4.0), 0.0, -np.inf]]
+    draws = []
+    for _ in range(4000):
+        agent.act(np.array([0.5]))
+        draws.append(agent._step[2])  # the candidates the two rules chose
+    draws = np.array(draws)
+    # each rule draws on its own: P(rule LO takes half) = 3/4, P(rule HI takes neg) = 4/5
+    np.testing.assert_allclose((draws == [1, 0]).mean(axis=0), [0.75, 0.8], atol=0.025)
+
+
 def test_one_engine_call_a_step():
     agent = make()
     calls = []
