@@ -36,6 +36,15 @@ does not change ``q``.
 :meth:`FQL.rulebase` returns the learned controller as a rulebase: each rule's consequent is its
 greedy candidate (the written one where no candidate is better), which is what
 ``predict(deterministic=True)`` applies.
+
+Practice (our runs, ``examples/fql_cartpole.py``, ``examples/fql_mountaincar.py``)
+-----------------------------------------------------------------------------------
+* Start optimistic (``q_init`` above any value a candidate can have, e.g. ``1 / (1 − γ)`` for a
+  reward of 1 a step): one rule's exploratory choice rarely changes the weighted action, so with
+  a pessimistic start each rule tends to keep the first candidate it tried.
+* Grid rulebases with an odd number of terms on an input put a term's peak at its middle value;
+  near a balance point the rule peaking there outweighs its neighbours and its single choice is
+  the action in the whole neighbourhood. An even number of terms avoids that.
 """
 
 from __future__ import annotations
