@@ -163,6 +163,11 @@ def skfuzzy_aggregate(rb: RuleBase, x: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return grid, agg
 
 
+def area(grid: np.ndarray, m: np.ndarray) -> float:
+    """Area of the piecewise-linear set through the samples (np.trapezoid needs numpy 2)."""
+    return float(np.sum(0.5 * np.diff(grid) * (m[:-1] + m[1:])))
+
+
 def skfuzzy_bisector_is_wrong(grid: np.ndarray, m: np.ndarray) -> bool:
     """True where scikit-fuzzy's bisector cell follows a zero cell (see the module docstring)."""
     seg = 0.5 * np.diff(grid) * (m[:-1] + m[1:])
@@ -183,7 +188,7 @@ def test_grid_defuzzifiers_match_scikit_fuzzy_defuzz(rb: RuleBase, seed: int):
             assert not ev.fired[b, 0] and ev.outputs[b, 0] == rb.outputs[0].default
             continue
         assert ev.fired[b, 0]
-        if np.trapezoid(m, grid) < 1e-9 * (hi - lo):
+        if area(grid, m) < 1e-9 * (hi - lo):
             continue  # scikit-fuzzy divides by max(area, machine epsilon)
         if method == "bisector" and skfuzzy_bisector_is_wrong(grid, m):
             continue
@@ -217,7 +222,7 @@ def assert_close_to_peer(rb: RuleBase, X: np.ndarray, ours, peer: np.ndarray, to
         if not ours.fired[b, 0]:
             continue
         grid, m = skfuzzy_aggregate(rb, x)
-        if np.trapezoid(m, grid) < 1e-9 * (hi - lo):
+        if area(grid, m) < 1e-9 * (hi - lo):
             continue  # scikit-fuzzy divides by max(area, machine epsilon)
         if rb.operators.defuzzifier == "bisector" and np.interp(ours.outputs[b, 0], grid, m) < 0.05:
             continue  # ill-conditioned: see the module docstring
