@@ -228,7 +228,9 @@ class GARICQ(Agent):
                 out.append(first.fis.strengths(x[None, :]))
             else:
                 P = np.stack([self.members[k].fis.params for k in g.members])
-                out.append(g.fis.strengths(np.broadcast_to(x, (len(g.members), x.size)), params=P))
+                X = np.empty((len(g.members), x.size))
+                X[:] = x
+                out.append(g.fis.strengths(X, params=P))
         return out
 
     def values(self, alpha: Sequence[Array]) -> Array:
@@ -237,8 +239,7 @@ class GARICQ(Agent):
         FQ = np.zeros(self.K)
         for g, W in zip(self._groups, alpha, strict=True):
             s = W.sum(axis=1)
-            num = (W * g.fq).sum(axis=1)
-            FQ[g.members] = np.divide(num, s, out=np.zeros_like(num), where=s > 0.0)
+            FQ[g.members] = np.einsum("ij,ij->i", W, g.fq) / np.where(s > 0.0, s, 1.0)
         return FQ
 
     def _alpha_of(self, alpha: Sequence[Array], k: int) -> Array:
