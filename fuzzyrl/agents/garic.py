@@ -363,14 +363,22 @@ def _update_groups(fis: CompiledFIS, cfg: GARICConfig) -> list[_Group]:
         )
         triangles = block.family.shape == "triangle"
         rates = rate * width**2 / w_out
-        groups.append(
-            _Group(
-                block.param_slice,
-                rates[:, None] if triangles else np.repeat(rates, block.p),
-                triangles,
-                cfg.min_spread * width,
-            )
+        group = _Group(
+            block.param_slice,
+            rates[:, None] if triangles else np.repeat(rates, block.p),
+            triangles,
+            cfg.min_spread * width,
         )
+        last = groups[-1] if groups else None
+        if last and last.triangles and triangles and last.slice.stop == group.slice.start:
+            groups[-1] = _Group(  # adjacent triangle blocks are updated as one (speed)
+                slice(last.slice.start, group.slice.stop),
+                np.concatenate([last.rate, group.rate]),
+                True,
+                np.concatenate([last.min_spread, group.min_spread]),
+            )
+        else:
+            groups.append(group)
     return groups
 
 
@@ -395,7 +403,11 @@ class _TriangleLMOMKernel:
         self.lo, self.hi = fis.lo[self.vars], fis.hi[self.vars]
         self.n_terms = fis.n_terms
         self.ant_idx = fis.ant_idx
-        self.weights = fis.weights
+        #: rule weights, None when all are 1
+        self.weights = None if (fis.weights == 1.0).all() else fis.weights
+        self._mid_half = np.array([[0.5, -0.5], [0.0, 1.0], [0.5, -0.5]])
+        self._c1 = np.array([0.5, 0.0, 0.5])  # ∂z/∂(a, b, c) = c1 + w c2
+        self._c2 = np.array([-0.5, 1.0, -0.5])
         self.softmin = fis.conjunction == "softmin"
         self.k = fis.softmin_k
         self.ones = np.ones(fis.n_slots)
@@ -427,60 +439,62 @@ class _TriangleLMOMKernel:
         return cls(fis)
 
     def _forward(self, x: Array) -> tuple[Array, ...]:
-        """Memberships and rule strengths: (x of each term, 1/(b−a), 1/(c−b), μ, G, e, Σe, w)."""
+        """Memberships and rule strengths: (x − a, c − x, 1/(b−a), 1/(c−b), μ, G, e, Σe, w)."""
         x = np.minimum(np.maximum(x[self.vars], self.lo), self.hi)
-        a, b, c = self.a, self.b, self.c
-        il = 1.0 / (b - a)
-        ir = 1.0 / (c - b)
+        xa = x - self.a
+        cx = self.c - x
+        il = 1.0 / (self.b - self.a)
+        ir = 1.0 / (self.c - self.b)
         me = np.full(self.n_terms + 1, 1000.0)
-        np.maximum(np.minimum((x - a) * il, (c - x) * ir), 0.0, out=me[:-1])
+        np.maximum(np.minimum(xa * il, cx * ir), 0.0, out=me[:-1])
         G = me[self.ant_idx]  # [R, S]
         if self.softmin:
             e = np.exp(G * -self.k)
             se = e @ self.ones
-            w_raw = ((G * e) @ self.ones) / se
+            w = ((G * e) @ self.ones) / se
         else:
             e = se = None
-            w_raw = G.min(axis=1)
-        return x, il, ir, me[:-1], G, e, se, w_raw
+            w = G.min(axis=1)
+        return xa, cx, il, ir, me[:-1], G, e, se, w
 
     def features(self, x: Array) -> tuple[Array, Array]:
         """Memberships [n_terms] and rule strengths [n_rules] of one state."""
         *_, mu, _, _, _, w_raw = self._forward(x)
-        return mu, w_raw * self.weights
+        return mu, (w_raw if self.weights is None else w_raw * self.weights)
 
     def __call__(self, x: Array) -> tuple[float, Array]:
-        x, il, ir, _, G, e, se, w_raw = self._forward(x)
-        w = w_raw * self.weights
-        Q = self.P_out[self.cterm]  # [R, 3]
-        half = 0.5 * (2.0 * Q[:, 1] - Q[:, 0] - Q[:, 2])
-        z = 0.5 * (Q[:, 0] + Q[:, 2]) + w * half
+        xa, cx, il, ir, _, G, e, se, w_raw = self._forward(x)
+        w = w_raw if self.weights is None else w_raw * self.weights
+        MH = self.P_out[self.cterm] @ self._mid_half  # [R, 2]: ½(a + c), b − ½(a + c)
+        half = MH[:, 1]
+        z = MH[:, 0] + w * half
         S = w.sum()
         grad = np.zeros(self.n_params)
         if S <= 0.0:
             return self.default, grad
         F = float(w @ z) / S
-        dF_dw = (z - F + w * half) * (self.weights / S)
-        # consequents: ∂z/∂(a, b, c) = (½(1−w), w, ½(1−w)), times ∂F/∂z = w/S
-        dz = np.empty((len(w), 3))
-        dz[:, 0] = dz[:, 2] = (0.5 * (1.0 - w)) * (w / S)
-        dz[:, 1] = w * w / S
-        grad[self.out_slice] = (self.onehot @ dz).ravel()
+        dF_dw = (z - F + w * half) / S
+        if self.weights is not None:
+            dF_dw *= self.weights
+        # consequents: ∂F/∂z_r = w_r/S and ∂z/∂(a, b, c) = (½(1−w), w, ½(1−w))
+        k = w / S
+        grad[self.out_slice] = (
+            (self.onehot @ k)[:, None] * self._c1 + (self.onehot @ (w * k))[:, None] * self._c2
+        ).ravel()
         # antecedents: ∂F/∂μ_t = Σ_slots ∂F/∂w_r ∂w_r/∂G_rs, then ∂μ/∂(a, b, c)
         if self.softmin:
             J = e * (1.0 - self.k * (G - w_raw[:, None])) * (dF_dw / se)[:, None]
         else:
             J = np.zeros_like(G)
             J[self.rows, G.argmin(axis=1)] = dF_dw
-        dF_dmu = J.ravel() @ self.scatter
-        a, b, c = self.a, self.b, self.c
-        gl = ((x > a) & (x < b)) * (dF_dmu * il * il)
-        gr = ((x >= b) & (x < c)) * (dF_dmu * ir * ir)
-        dmu = np.empty((len(x), 3))
-        dmu[:, 0] = gl * (x - b)
-        dmu[:, 1] = gr * (c - x) - gl * (x - a)
-        dmu[:, 2] = gr * (x - b)
-        grad[self.in_slice] = dmu.ravel()
+        g = J.ravel() @ self.scatter
+        xb = xa - (self.b - self.a)
+        gl = ((xa > 0.0) & (xb < 0.0)) * (g * il * il)
+        gr = ((xb >= 0.0) & (cx > 0.0)) * (g * ir * ir)
+        dmu = grad[self.in_slice].reshape(-1, 3)
+        dmu[:, 0] = gl * xb
+        dmu[:, 1] = gr * cx - gl * xa
+        dmu[:, 2] = gr * xb
         return F, grad
 
 
