@@ -229,6 +229,9 @@ def test_ray_backend_gives_identical_trials(folder: Path, local: Sweep) -> None:
     assert _results(sweep) == _results(local)
     for name in ("trials.csv", "summary.csv"):
         assert (sweep.out / name).read_text() == (local.out / name).read_text()
+    for ours, theirs in zip(sweep.trials(), local.trials(), strict=True):  # every episode too
+        episodes = (Path(ours.directory) / "metrics.csv").read_text()
+        assert episodes == (Path(theirs.directory) / "metrics.csv").read_text()
 
 
 def test_killed_sweep_resumes_without_redoing_finished_trials(folder: Path, local: Sweep) -> None:
