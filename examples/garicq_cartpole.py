@@ -10,6 +10,11 @@ Every method runs with its config's defaults (no tuning)::
 
     python examples/garicq_cartpole.py --seeds 10 --out runs/garicq_cartpole
 
+``--society heterogeneous``: the societies are the detuned 13-rule base, its 5-label variant and
+the 9 angle rules alone (``rulebases/cartpole_garic_5label.yaml``, ``cartpole_garic_angle9.yaml``,
+each detuned with the seed); MULTI-GARIC-Q, whose agents share one AEN and so need the same
+inputs, leaves the angle-only base out.
+
 Writes, in ``--out``:
 
 * ``results.json`` — ``{"garic": {"trials_to_success": [...], "median": m, "iqr": [q1, q3],
@@ -34,6 +39,8 @@ import numpy as np
 
 METHODS = ("garic", "garic_q", "multi_garic_q")
 OBSERVATION = ("x", "x_dot", "theta", "theta_dot")
+#: the other members of a heterogeneous society (shipped rulebases)
+HETEROGENEOUS = ("cartpole_garic_5label", "cartpole_garic_angle9")
 
 
 def run_one(method: str, seed: int, args: dict[str, Any]) -> dict[str, Any]:
@@ -49,12 +56,17 @@ def run_one(method: str, seed: int, args: dict[str, Any]) -> dict[str, Any]:
     env = gym.make("fuzzyrl/CartPoleContinuous-v0", max_episode_steps=args["horizon"])
     rb = detune(load_rulebase(rulebase_path("cartpole_garic")), seed)
     cls = agent_class(method)
-    fields = {"observation": OBSERVATION}
+    fields: dict[str, Any] = {"observation": OBSERVATION}
+    extra: dict[str, Any] = {}
     if method != "garic":
         fields["agents"] = args["agents"]
-    agent = cls(
-        rb, env.observation_space, env.action_space, seed, cls.config_class.from_dict(fields)
-    )
+        if args["society"] == "heterogeneous":
+            members = [detune(load_rulebase(rulebase_path(n)), seed) for n in HETEROGENEOUS]
+            if method == "multi_garic_q":  # one shared AEN: the same inputs as the base
+                members = [m for m in members if m.input_names == rb.input_names]
+            extra["society"] = members
+    config = cls.config_class.from_dict(fields)
+    agent = cls(rb, env.observation_space, env.action_space, seed, config, **extra)
     horizon = args["horizon"]
     start = time.perf_counter()
     records = run(
@@ -137,7 +149,8 @@ def main(argv: list[str] | None = None) -> None:
     p.add_argument("--horizon", type=int, default=100_000, help="steps of a successful trial")
     p.add_argument("--max-trials", type=int, default=300)
     p.add_argument("--max-steps", type=int, default=2_000_000)
-    p.add_argument("--agents", type=int, default=5, help="K of the societies")
+    p.add_argument("--agents", type=int, default=5, help="K of the perturbation societies")
+    p.add_argument("--society", choices=("perturbed", "heterogeneous"), default="perturbed")
     p.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     a = p.parse_args(argv)
     settings = {
@@ -145,6 +158,7 @@ def main(argv: list[str] | None = None) -> None:
         "max_trials": a.max_trials,
         "max_steps": a.max_steps,
         "agents": a.agents,
+        "society": a.society,
     }
     folder = a.out / "runs"
     folder.mkdir(parents=True, exist_ok=True)
