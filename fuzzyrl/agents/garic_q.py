@@ -62,6 +62,13 @@ reading below: ours]
     many times GARIC's]) and the sign of ∂v/∂F from the society's last two steps (shared v and
     applied F'; 0 on a trial's first step) [ours]. The winner's own step is GARIC's, as in GARIC-Q.
 
+Speed
+    Agents whose rulebases differ only in label parameters (K perturbations of one base) form a
+    *structure*: their rule strengths at a state are one population call of the engine,
+    ``fis.strengths(X[n], params=P[n, n_params])``; α(y) of a step is the α(x) of the next
+    decision. A GARIC-Q step is the winner's GARIC step plus one such call a structure
+    (``benchmarks/bench_garicq.py``).
+
 Metrics
     Each episode's record carries ``share_k`` (the share of the episode's decisions agent k won)
     and ``temperature`` (T at the episode's end); :attr:`GARICQ.wins` counts all decisions.
