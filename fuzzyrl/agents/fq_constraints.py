@@ -32,7 +32,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any
 
 import numpy as np
 
@@ -80,8 +80,6 @@ class FQConstraints(TableLearner):
     discretizer
         Maps a continuous observation to a state index.
     """
-
-    name: ClassVar[str] = "fq_constraints"
 
     def __init__(
         self,

@@ -63,7 +63,6 @@ class TabularLearner(TableLearner):
         Maps a continuous observation to a state index; ``None``: observations are indices.
     """
 
-    name: ClassVar[str] = ""
     #: whether the update needs the next action (chosen in :meth:`observe`, applied next).
     on_next_action: ClassVar[bool] = False
 
@@ -134,8 +133,6 @@ class TabularLearner(TableLearner):
 class QLearning(TabularLearner):
     """Watkins's one-step Q-learning."""
 
-    name = "q_learning"
-
     def update(self, s: int, a: int, r: float, s2: int, a2: int | None, terminated: bool) -> None:
         self.Q[s, a] += self.config.learning_rate * (self._target(r, s2, terminated) - self.Q[s, a])
 
@@ -143,7 +140,6 @@ class QLearning(TabularLearner):
 class Sarsa(TabularLearner):
     """On-policy one-step SARSA."""
 
-    name = "sarsa"
     on_next_action = True
 
     def update(self, s: int, a: int, r: float, s2: int, a2: int | None, terminated: bool) -> None:
@@ -154,7 +150,6 @@ class Sarsa(TabularLearner):
 class QLambda(TabularLearner):
     """Watkins's Q(λ) with accumulating traces, cut after exploratory actions."""
 
-    name = "q_lambda"
     on_next_action = True
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
