@@ -37,9 +37,7 @@ def test_policy_evaluation_of_the_tutorials_policy(worked_example):
     assert q_from_v(ex.P, ex.R, ex.gamma, V)[0, 1] == pytest.approx(0.81, abs=1e-9)
     # a stochastic policy: 50/50 in every state
     V_half = policy_evaluation(ex.P, ex.R, ex.gamma, np.full((4, 2), 0.5))
-    direct = np.linalg.solve(
-        np.eye(4) - ex.gamma * 0.5 * ex.P.sum(axis=1), 0.5 * ex.R.sum(axis=1)
-    )
+    direct = np.linalg.solve(np.eye(4) - ex.gamma * 0.5 * ex.P.sum(axis=1), 0.5 * ex.R.sum(axis=1))
     np.testing.assert_allclose(V_half, direct, atol=1e-9)
 
 
