@@ -119,7 +119,7 @@ def best_six_rule(rulebase: RuleBase, model: PowerControlModel, max_power: float
 
 @dataclass
 class SeedRun:
-    """One trained agent: its learned consequents, curve and costs."""
+    """One trained agent: its learned (averaged) consequents θ̄, curve and costs."""
 
     rate: float
     seed: int
@@ -161,7 +161,7 @@ def train_one(
     return SeedRun(
         rate=rate,
         seed=seed,
-        consequents=agent.fis.params[agent.actor_index].tolist(),
+        consequents=agent.actor_average.tolist(),
         table=table.tolist(),
         curve_steps=curve.steps,
         curve_costs=curve.costs,
@@ -263,7 +263,7 @@ def plot(
     plt.close(fig)
 
     levels = PowerControlEnv().interference_levels
-    fig, axes = plt.subplots(2, n, figsize=(3.0 * n, 5.6), squeeze=False)
+    fig, axes = plt.subplots(2, n, figsize=(3.0 * n, 6.0), squeeze=False, constrained_layout=True)
     for j, rate in enumerate(rates):
         pairs = (
             ("ACFRL (seed 0)", np.asarray(runs[rate][0].table)),
@@ -282,7 +282,8 @@ def plot(
             )
             ax.set_xticks(range(len(levels)), [f"{v:.2g}" for v in levels], fontsize=7)
             ax.set_title(f"{label}, λ = {rate:g}", fontsize=8)
-            ax.set_xlabel("interference i")
+            if row == 1:
+                ax.set_xlabel("interference i")
             if j == 0:
                 ax.set_ylabel("backlog b")
     fig.colorbar(im, ax=axes, label="power p(b, i)", shrink=0.8)
@@ -382,6 +383,9 @@ def summarise(
                 "acfrl_simulated": [r.sim_cost for r in runs[x]],
                 "acfrl_exact": [r.exact_cost for r in runs[x]],
                 "consequents": [r.consequents for r in runs[x]],
+                "tables": [r.table for r in runs[x]],
+                "curve_steps": runs[x][0].curve_steps,
+                "curve_costs": [r.curve_costs for r in runs[x]],
                 "seconds": [r.seconds for r in runs[x]],
                 **{f"{k}_simulated": v for k, v in base[x]["simulated"].items()},
             }
