@@ -256,7 +256,7 @@ def plot(
         ax.set_title(f"λ = {rate:g}")
         ax.set_xlabel("training steps")
         if j == 0:
-            ax.set_ylabel("average cost (exact, deterministic actor)")
+            ax.set_ylabel("exact average cost")
     axes[0, 0].legend(fontsize=7)
     fig.tight_layout()
     fig.savefig(out / "learning_curves.png", dpi=120)
