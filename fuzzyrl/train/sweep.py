@@ -370,11 +370,10 @@ def run_sweep(
     n_workers = max(1, min(requested or os.cpu_count() or 1, len(pending) or 1))
     if backend == "ray" and address is not None:
         n_workers = requested  # a cluster's own resources bound it when not given
+    how = f" ({backend}, {n_workers or 'as many as the cluster fits'} at a time)"
     log(
         f"sweep {sweep.source.name}: {len(trials)} trials, {len(trials) - len(pending)} already "
-        f"finished, {len(pending)} to run"
-        + (f" ({backend}, {n_workers or 'cluster'} workers)" if pending else "")
-        + f" -> {sweep.out}"
+        f"finished, {len(pending)} to run{how if pending else ''} -> {sweep.out}"
     )
     _warn_stale(sweep, trials, log)
     failed: dict[str, str] = {}

@@ -90,7 +90,10 @@ def run_ray(
             logging_level=logging.ERROR,
         )
     else:
-        ray.init(address=address, log_to_driver=False, logging_level=logging.ERROR)
+        try:
+            ray.init(address=address, log_to_driver=False, logging_level=logging.ERROR)
+        except ConnectionError as err:
+            raise BackendError(f"cannot join the Ray cluster at {address}: {err}") from None
     by_id = {t.id: t for t in trials}
     total = len(trials)
     failed: dict[str, str] = {}
