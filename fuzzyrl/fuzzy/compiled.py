@@ -57,8 +57,8 @@ from fuzzyrl.fuzzy.terms import FAMILIES, Family
 
 Array = np.ndarray
 
-#: rows of a batch evaluated together on grid outputs (bounds the [rows, terms, grid] scratch).
-_GRID_CHUNK_ELEMENTS = 2_000_000
+#: elements of the [rows, G] scratch of one grid-output chunk: cache-sized (a few hundred KB)
+_GRID_CHUNK_ELEMENTS = 32_768
 
 
 @dataclass
@@ -213,16 +213,31 @@ class _Output:
         parts = [b.family.value(G, b.params(theta)[:, None]) for b in self.blocks]
         return np.concatenate(parts, axis=2).transpose(0, 2, 1)
 
+    def _group_strengths(self, w: Array) -> Array:
+        """Per-group strengths W [B, n_u] (or per rule, when not grouped)."""
+        if not self.grouped:
+            return w[:, self.rules]
+        ws = w[:, self.rules]
+        if self.aggregation == "max":
+            return np.maximum.reduceat(ws, self.group_starts, axis=1)
+        return np.add.reduceat(ws, self.group_starts, axis=1)
+
+    def _aggregated(self, w: Array, T: Array) -> Array:
+        """The aggregated output set [B, G], one implicated set at a time (the forward pass:
+        no [B, n_u, G] array and no reduction over its short middle axis)."""
+        W = self._group_strengths(w)
+        Tu = self._term_rows(T)
+        imply = np.minimum if self.implication == "min" else np.multiply
+        combine = np.maximum if self.aggregation == "max" else np.add
+        m = imply(W[:, 0, None], Tu[..., 0, :])
+        part = np.empty_like(m)
+        for k in range(1, W.shape[1]):
+            combine(m, imply(W[:, k, None], Tu[..., k, :], out=part), out=m)
+        return m
+
     def _implicated(self, w: Array, T: Array) -> tuple[Array, Array]:
         """Per-group strengths W [B, n_u] (or per rule) and implicated sets I [B, n_u, G]."""
-        if self.grouped:
-            ws = w[:, self.rules]
-            if self.aggregation == "max":
-                W = np.maximum.reduceat(ws, self.group_starts, axis=1)
-            else:
-                W = np.add.reduceat(ws, self.group_starts, axis=1)
-        else:
-            W = w[:, self.rules]
+        W = self._group_strengths(w)
         Tu = self._term_rows(T)
         if self.implication == "min":
             I = np.minimum(W[:, :, None], Tu)
@@ -316,12 +331,11 @@ class _Output:
         if self.defuzzifier in GRID_DEFUZZIFIERS:
             T = self.T if theta.ndim == 1 else self.grid_terms(theta)
             B = X.shape[0]
-            sets = len(self.used_terms) if self.grouped else len(self.rules)  # I is [B, sets, G]
-            chunk = max(1, _GRID_CHUNK_ELEMENTS // (T.shape[-1] * sets))
+            chunk = max(1, _GRID_CHUNK_ELEMENTS // T.shape[-1])
             ys, fs = [], []
             for s in range(0, B, chunk):
-                _, I = self._implicated(w[s : s + chunk], T if T.ndim == 2 else T[s : s + chunk])
-                y, f = self._defuzzify_grid(self._aggregate(I))
+                m = self._aggregated(w[s : s + chunk], T if T.ndim == 2 else T[s : s + chunk])
+                y, f = self._defuzzify_grid(m)
                 ys.append(y)
                 fs.append(f)
             return np.concatenate(ys), np.concatenate(fs)
