@@ -13,7 +13,10 @@ Without an address a local Ray instance is started with ``workers`` CPUs (no das
 output not forwarded, Ray's logging at ERROR level, Tune's console output silent: a trial's
 failure is its progress line, its traceback is in Tune's records) and shut down at the end; with
 one, the sweep joins that running cluster and runs at most ``workers`` trials at a time (as many
-as the cluster fits when not given).
+as the cluster fits when not given). On a cluster of several machines every node needs fuzzyrl
+installed, and the sweep's ``out`` folder must be on a file system they all share (the trials
+write their run folders there, and the sweep reads them back); a trial whose ``result.json`` the
+driver cannot see is reported as failed.
 """
 
 from __future__ import annotations
@@ -29,6 +32,11 @@ from fuzzyrl.train.sweep import BackendError, Trial, progress_line, run_trial
 
 #: the oldest Ray whose Tune has ``tune.report`` and ``tune.RunConfig``.
 MIN_RAY = (2, 41)
+
+_NOT_SHARED = (
+    "it finished on a node whose files this machine does not see: the sweep's out folder must be "
+    "on a file system shared by every node of the cluster"
+)
 
 
 def _trainable(config: dict[str, Any]) -> None:
@@ -105,6 +113,8 @@ def run_ray(
 
         def _line(self, trial: Any, error: str | None) -> None:
             ours = by_id[trial.config["trial"]["id"]]
+            if error is None and not ours.result_path.exists():
+                error = _NOT_SHARED
             if error is not None:
                 failed[ours.id] = error
             self.done += 1
