@@ -14,9 +14,10 @@ output not forwarded, Ray's logging at ERROR level, Tune's console output silent
 failure is its progress line, its traceback is in Tune's records) and shut down at the end; with
 one, the sweep joins that running cluster and runs at most ``workers`` trials at a time (as many
 as the cluster fits when not given). On a cluster of several machines every node needs fuzzyrl
-installed, and the sweep's ``out`` folder must be on a file system they all share (the trials
-write their run folders there, and the sweep reads them back); a trial whose ``result.json`` the
-driver cannot see is reported as failed.
+installed, and the experiment (with the files it names) and the sweep's ``out`` folder must be
+on a file system they all share, at the same paths (the trials read the experiment, write their
+run folders, and the sweep reads those back); a trial whose ``result.json`` the driver cannot see
+is reported as failed.
 """
 
 from __future__ import annotations
