@@ -57,12 +57,13 @@ from gymnasium import spaces
 
 from fuzzyrl.agents.base import Agent, AgentConfig
 from fuzzyrl.agents.exploration import ExplorationConfig
+from fuzzyrl.agents.population import Population, select
 from fuzzyrl.fuzzy.model import Consequent, RuleBase
 from fuzzyrl.fuzzy.terms import FAMILIES
 
 Array = np.ndarray
 
-__all__ = ["FQL", "FQLConfig"]
+__all__ = ["FQL", "FQLConfig", "FQLPopulation"]
 
 
 @dataclass
@@ -233,3 +234,84 @@ class FQL(Agent):
 
     def _set_scalars(self, scalars: dict[str, Any]) -> None:
         self.explorer.level = float(scalars["exploration_level"])
+
+
+class FQLPopulation(Population[FQL]):
+    """``n_agents`` FQL learners trained together (:mod:`fuzzyrl.agents.population`).
+
+    FQL learns only its q tables, so the rulebase is the same for every member: one
+    ``fis.strengths`` call a step evaluates all members' states, and the choices, the values,
+    the traces and the updates run on the firing rules of all members at once, over stacked
+    ``q, e [B, R, J]``. Each member draws its choices from its own generator on its own firing
+    rules (:func:`~fuzzyrl.agents.population.select`), as the single agent does.
+    """
+
+    member_class: ClassVar[type[Agent]] = FQL
+
+    def _begin(self) -> None:
+        m = self.members[0]
+        self.q = np.stack([a.q for a in self.members])
+        self.e = np.stack([a.e for a in self.members])
+        self.candidates = m.candidates
+        self.w = np.zeros((self.n_agents, self.fis.n_rules))  # strengths of the current states
+        self._step: tuple[Array, Array, Array, Array, Array, Array] | None = None
+
+    def _finish(self) -> None:
+        for a, q, e in zip(self.members, self.q, self.e, strict=True):
+            a.q[:] = q
+            a.e[:] = e
+
+    def _firing(self, w: Array) -> tuple[Array, Array, Array, Array]:
+        """(member, rule) of every firing rule in member order, its ŵ, and rules a member."""
+        owner, rule = np.divmod(np.flatnonzero(w), w.shape[1])
+        strength = w[owner, rule]
+        total = np.bincount(owner, weights=strength, minlength=len(w))
+        return owner, rule, strength / total[owner], np.bincount(owner, minlength=len(w))
+
+    def _start(self, rows: Array, X: Array) -> None:
+        self.e[rows] = 0.0
+        self.w[rows] = self.fis.strengths(X)
+
+    def _act(self, X: Array) -> list[Any]:
+        B, J = self.n_agents, len(self.candidates)
+        owner, rule, phi, counts = self._firing(self.w)
+        m = self.members[0]
+        levels = np.array([a.explorer.level for a in self.members])
+        k = select(m.explorer.kind, levels, self.q[owner, rule], counts, self.rngs)
+        q_sa = np.bincount(owner, weights=phi * self.q[owner, rule, k], minlength=B)
+        self._step = (owner, rule, phi, k, q_sa, counts > 0)
+        space = self.action_space
+        if m.discrete:
+            votes = np.bincount(owner * J + k, weights=phi, minlength=B * J).reshape(B, J)
+            actions = [int(space.start + a) for a in np.argmax(votes, axis=1)]
+            for i in np.flatnonzero(counts == 0):
+                actions[i] = int(space.start + self.rngs[i].integers(space.n))
+            return actions
+        a = np.bincount(owner, weights=phi * self.candidates[k], minlength=B)
+        a[counts == 0] = m._default
+        return list(np.clip(a[:, None], space.low, space.high).astype(space.dtype))
+
+    def _observe(
+        self,
+        X: Array,
+        rewards: Array,
+        X_next: Array,
+        terminated: Array,
+        failure: Array,
+    ) -> None:
+        owner, rule, phi, k, q_sa, fired = self._step
+        cfg = self.config
+        self.w = self.fis.strengths(X_next)
+        owner_n, rule_n, phi_n, _ = self._firing(self.w)
+        v_next = np.bincount(
+            owner_n, weights=phi_n * self.q[owner_n, rule_n].max(axis=1), minlength=len(X)
+        )
+        v_next[terminated] = 0.0
+        delta = rewards + cfg.gamma * v_next - q_sa
+        self.e[fired] *= cfg.gamma * cfg.trace_decay
+        self.e[owner, rule, k] += phi
+        self.q[fired] += (cfg.learning_rate * delta[fired])[:, None, None] * self.e[fired]
+
+    def _end(self, rows: Array) -> None:
+        for i in rows:
+            self.members[i].explorer.end_episode()

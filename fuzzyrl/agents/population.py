@@ -1,0 +1,271 @@
+"""Populations: ``n_agents`` independent learners of one kind trained as one batched program.
+
+A population is built like one agent, with a list of seeds (or ``n_agents`` and a first seed)::
+
+    pop = FQLPopulation(rulebase, env.observation_space, env.action_space, n_agents=64, seed=0)
+    records = pop.learn([gym.make("CartPole-v1") for _ in range(64)], total_steps=10_000)
+    pop.members[3]            # the FQL agent of seed 3, as if it had been trained alone
+
+Member ``i`` is the single agent built with seed ``seeds[i]`` (:attr:`Population.members`: the
+learner's own class, constructed as usual, so its initial parameters and its random draws are
+the single agent's) and its results are those of ``member.learn(envs[i], total_steps)`` run on
+its own: the same episode resets (:func:`fuzzyrl.train.loop.episode_seed` of its seed and
+episode number), the same random numbers in the same order from its own ``rng``, the same
+updates. What is batched is the arithmetic: every step, one inference-engine call evaluates all
+members' states (with one parameter row a member, ``params=[B, n_params]``, when the learner
+tunes the rulebase) and the learner's updates run on stacked arrays ``[B, ...]``. The random
+draws stay per member (:class:`MemberDraws`: a loop of ``B`` small draws, one a member).
+
+Environments: one single env a member (``envs[i]``), stepped together. Gymnasium's vector envs
+reset a finished sub-env from the vector env's one generator (and on the *next* step), so they
+cannot give member ``i`` the start states of its own seed; a list of single envs can.
+
+Floating point: the batched reductions (a sum over a member's rules inside a ``[B, R]`` array,
+a batched matrix product) may round differently from the single agent's in the last bit, so
+the numbers agree to ~1e-12, not bit for bit (the tests use 1e-9).
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from collections.abc import Sequence
+from typing import Any, ClassVar, Generic, TypeVar
+
+import numpy as np
+from gymnasium import spaces
+
+from fuzzyrl.agents.base import Agent, AgentConfig
+from fuzzyrl.agents.exploration import boltzmann, epsilon_greedy
+from fuzzyrl.fuzzy.model import RuleBase
+from fuzzyrl.train.loop import EpisodeRecord, episode_seed
+
+Array = np.ndarray
+M = TypeVar("M", bound=Agent)
+
+__all__ = ["MemberDraws", "Population", "select"]
+
+
+class MemberDraws:
+    """A random source for rows that belong to members, each row drawn from its member's generator.
+
+    The leading axis of every requested ``size`` is the concatenation of the members' rows:
+    ``counts[i]`` rows belong to member ``i``. Each draw asks each member's generator for its own
+    rows (shape ``(counts[i], *size[1:])``), so a member's generator sees exactly the calls the
+    single agent would make on its own rows. Passed where a ``numpy.random.Generator`` is
+    expected (:mod:`fuzzyrl.agents.exploration`).
+
+    Parameters
+    ----------
+    rngs
+        The members' generators.
+    counts
+        Rows of each member, ``[len(rngs)]``.
+    """
+
+    def __init__(self, rngs: Sequence[np.random.Generator], counts: Array):
+        self.rngs = rngs
+        self.counts = [int(n) for n in counts]
+
+    def _draw(self, method: str, size: Any, *args: Any) -> Array:
+        shape = tuple(np.atleast_1d(size))
+        if shape[0] != sum(self.counts):
+            raise ValueError(f"{shape[0]} rows requested, the members have {sum(self.counts)}")
+        parts = [
+            getattr(rng, method)(*args, size=(n, *shape[1:]))
+            for rng, n in zip(self.rngs, self.counts, strict=True)
+        ]
+        return np.concatenate(parts)
+
+    def random(self, size: Any) -> Array:
+        """Uniform on [0, 1)."""
+        return self._draw("random", size)
+
+    def integers(self, high: int, size: Any) -> Array:
+        """Uniform integers in ``[0, high)``."""
+        return self._draw("integers", size, high)
+
+    def standard_normal(self, size: Any) -> Array:
+        """Standard normal draws."""
+        return self._draw("standard_normal", size)
+
+
+def select(
+    kind: str, levels: Array, q: Array, counts: Array, rngs: Sequence[np.random.Generator]
+) -> Array:
+    """ε-greedy or Boltzmann choices for rows ``q[N, A]`` of members with their own ε (or T).
+
+    ``counts[i]`` consecutive rows belong to member ``i``, whose exploration level is
+    ``levels[i]`` and whose generator is ``rngs[i]``; each member draws what
+    :meth:`~fuzzyrl.agents.exploration.Explorer.select` would draw on its rows alone.
+    """
+    if kind == "epsilon_greedy":
+        return epsilon_greedy(q, np.repeat(levels, counts), MemberDraws(rngs, counts))
+    out = np.empty(len(q), dtype=np.intp)
+    owner = np.repeat(np.arange(len(counts)), counts)
+    for level in np.unique(levels):  # one temperature at a time (a scalar T)
+        mine = levels == level
+        rows = mine[owner]
+        chosen = [r for r, m in zip(rngs, mine, strict=True) if m]
+        out[rows] = boltzmann(q[rows], float(level), MemberDraws(chosen, counts[mine]))
+    return out
+
+
+class Population(ABC, Generic[M]):
+    """``n_agents`` learners of :attr:`member_class` trained together (see the module docstring).
+
+    Parameters
+    ----------
+    rulebase, observation_space, action_space, config
+        As for one agent; every member gets the same.
+    seeds
+        One seed a member, or the first seed when ``n_agents`` is given (then member ``i`` has
+        seed ``seeds + i``).
+    n_agents
+        The number of members (with an integer ``seeds``).
+
+    Attributes
+    ----------
+    members : list of Agent
+        The members, single agents of :attr:`member_class`; up to date after :meth:`learn`.
+    """
+
+    member_class: ClassVar[type[Agent]]
+
+    def __init__(
+        self,
+        rulebase: RuleBase,
+        observation_space: spaces.Space,
+        action_space: spaces.Space,
+        seeds: int | Sequence[int] = 0,
+        config: AgentConfig | None = None,
+        n_agents: int | None = None,
+    ) -> None:
+        if isinstance(seeds, int | np.integer):
+            if n_agents is None:
+                raise ValueError("give a list of seeds, or n_agents and a first seed")
+            seeds = [int(seeds) + i for i in range(n_agents)]
+        elif n_agents is not None and n_agents != len(seeds):
+            raise ValueError(f"n_agents={n_agents} but {len(seeds)} seeds")
+        if not seeds:
+            raise ValueError("a population needs at least one member")
+        self.members: list[M] = [
+            self.member_class(rulebase, observation_space, action_space, seed=s, config=config)
+            for s in seeds
+        ]
+        self.config = self.members[0].config
+        self.fis = self.members[0].fis
+        self.rngs = [m.rng for m in self.members]
+        self.action_space = action_space
+
+    @property
+    def n_agents(self) -> int:
+        return len(self.members)
+
+    def inputs(self, obs: Sequence[Any]) -> Array:
+        """The rulebase's inputs ``[B, n_inputs]`` from one observation a member."""
+        X = np.asarray(obs, dtype=np.float64).reshape(self.n_agents, -1)
+        return X[:, self.members[0]._obs_index]
+
+    # -- the batched learner (one method a hook of the single agent) ------------------------------
+    @abstractmethod
+    def _begin(self) -> None:
+        """Stack the members' learned arrays for training."""
+
+    @abstractmethod
+    def _finish(self) -> None:
+        """Write the stacked arrays back into the members."""
+
+    @abstractmethod
+    def _start(self, rows: Array, X: Array) -> None:
+        """Episodes begin for the members ``rows`` in states ``X[len(rows), n_inputs]``."""
+
+    @abstractmethod
+    def _act(self, X: Array) -> list[Any]:
+        """Every member's action (with exploration) in its state ``X[B, n_inputs]``."""
+
+    @abstractmethod
+    def _observe(
+        self,
+        X: Array,
+        rewards: Array,
+        X_next: Array,
+        terminated: Array,
+        failure: Array,
+    ) -> None:
+        """Every member learns from its transition (``terminated``, ``failure``: ``[B]`` bool)."""
+
+    def _end(self, rows: Array) -> None:  # noqa: B027 - optional hook
+        """The episodes of the members ``rows`` ended."""
+
+    # -- training --------------------------------------------------------------------------------
+    def learn(self, envs: Sequence[Any], total_steps: int) -> list[list[EpisodeRecord]]:
+        """Train member ``i`` on ``envs[i]`` for ``total_steps`` more steps, all together.
+
+        Member ``i`` ends up as ``members[i].learn(envs[i], total_steps=total_steps)`` would
+        have left it; returns each member's episode records (as :func:`fuzzyrl.train.loop.run`).
+        """
+        B = self.n_agents
+        if len(envs) != B:
+            raise ValueError(f"{len(envs)} envs for {B} members")
+        records: list[list[EpisodeRecord]] = [[] for _ in range(B)]
+        if total_steps <= 0:
+            return records
+        self._begin()
+        t0 = np.array([m.num_timesteps for m in self.members])
+        obs = [self._reset(i, envs[i]) for i in range(B)]
+        all_rows = np.arange(B)
+        X = self.inputs(obs)
+        self._start(all_rows, X)
+        ret = np.zeros(B)
+        length = np.zeros(B, dtype=np.int64)
+        rewards = np.empty(B)
+        terminated = np.empty(B, dtype=bool)
+        truncated = np.empty(B, dtype=bool)
+        failure = np.empty(B, dtype=bool)
+        for step in range(total_steps):
+            actions = self._act(X)
+            for i, (env, action) in enumerate(zip(envs, actions, strict=True)):
+                obs[i], r, te, tr, info = env.step(action)
+                rewards[i], terminated[i], truncated[i] = r, te, tr
+                failure[i] = info.get("failure", te)
+            ret += rewards
+            length += 1
+            X_next = self.inputs(obs)
+            self._observe(X, rewards, X_next, terminated, failure)
+            last = step == total_steps - 1
+            done = terminated | truncated
+            budget = ~done if last else np.zeros(B, dtype=bool)
+            ended = np.flatnonzero(done | budget)
+            if len(ended):
+                self._end(ended)
+            for i in ended:
+                m = self.members[i]
+                records[i].append(
+                    EpisodeRecord(
+                        episode=m.num_episodes,
+                        steps=int(t0[i]) + step + 1,
+                        ret=float(ret[i]),
+                        length=int(length[i]),
+                        terminated=bool(terminated[i]),
+                        truncated=bool(truncated[i] or budget[i]),
+                        failure=bool(failure[i]),
+                        budget=bool(budget[i]),
+                    )
+                )
+                m.num_episodes += 1
+                ret[i], length[i] = 0.0, 0
+            if not last and len(ended):
+                for i in ended:
+                    obs[i] = self._reset(i, envs[i])
+                X_next = self.inputs(obs)
+                self._start(ended, X_next[ended])
+            X = X_next
+        for m in self.members:
+            m.num_timesteps += total_steps
+        self._finish()
+        return records
+
+    def _reset(self, i: int, env: Any) -> Any:
+        m = self.members[i]
+        obs, _ = env.reset(seed=episode_seed(m.seed, m.num_episodes))
+        return obs
