@@ -117,11 +117,10 @@ class Population(ABC, Generic[M]):
     ----------
     rulebase, observation_space, action_space, config
         As for one agent; every member gets the same.
+    n_agents, seed
+        The number of members and the first one's seed: member ``i`` has seed ``seed + i``.
     seeds
-        One seed a member, or the first seed when ``n_agents`` is given (then member ``i`` has
-        seed ``seeds + i``).
-    n_agents
-        The number of members (with an integer ``seeds``).
+        Or one seed a member (``n_agents``, if given, must be their number).
 
     Attributes
     ----------
@@ -136,14 +135,15 @@ class Population(ABC, Generic[M]):
         rulebase: RuleBase,
         observation_space: spaces.Space,
         action_space: spaces.Space,
-        seeds: int | Sequence[int] = 0,
-        config: AgentConfig | None = None,
         n_agents: int | None = None,
+        seed: int = 0,
+        config: AgentConfig | None = None,
+        seeds: Sequence[int] | None = None,
     ) -> None:
-        if isinstance(seeds, int | np.integer):
+        if seeds is None:
             if n_agents is None:
-                raise ValueError("give a list of seeds, or n_agents and a first seed")
-            seeds = [int(seeds) + i for i in range(n_agents)]
+                raise ValueError("give n_agents (members of seeds seed, seed + 1, ...) or seeds")
+            seeds = [int(seed) + i for i in range(n_agents)]
         elif n_agents is not None and n_agents != len(seeds):
             raise ValueError(f"n_agents={n_agents} but {len(seeds)} seeds")
         if not seeds:
@@ -196,6 +196,10 @@ class Population(ABC, Generic[M]):
 
     def _end(self, rows: Array) -> None:  # noqa: B027 - optional hook
         """The episodes of the members ``rows`` ended."""
+
+    def _metrics(self, i: int) -> dict[str, float]:
+        """Member ``i``'s :meth:`~fuzzyrl.agents.base.Agent.episode_metrics` (episode ended)."""
+        return {}
 
     # -- training --------------------------------------------------------------------------------
     def learn(self, envs: Sequence[Any], total_steps: int) -> list[list[EpisodeRecord]]:
@@ -250,6 +254,7 @@ class Population(ABC, Generic[M]):
                         truncated=bool(truncated[i] or budget[i]),
                         failure=bool(failure[i]),
                         budget=bool(budget[i]),
+                        extra=self._metrics(i),
                     )
                 )
                 m.num_episodes += 1

@@ -1,0 +1,162 @@
+"""A population of GARIC agents trained as one batched program (:mod:`fuzzyrl.agents.population`).
+
+Every member tunes its own rulebase parameters, so the members' parameter vectors are stacked
+into ``P[B, n_params]`` and one engine call a step, ``fis.gradient(X, params=P)``, gives every
+member's recommended force F and ∂F/∂p at its own state with its own parameters. The AEN
+(``a[B, h, n]``, ``b[B, n]``, ``c[B, h]``), the internal reinforcement, the SAM and the ASN
+update of :class:`~fuzzyrl.agents.garic.GARIC` (whose docstring has the equations) run on the
+stacked arrays; each member draws its SAM perturbation from its own generator.
+
+The single agent computes F and ∂F/∂p with its triangle/LMOM kernel when the rulebase allows
+it, the population with the engine: the same numbers up to rounding (the GARIC tests check the
+kernel against the engine), so a member agrees with its single agent to ~1e-12, not bit for bit.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import numpy as np
+
+from fuzzyrl.agents.base import Agent
+from fuzzyrl.agents.garic import _CENTRE_SPREAD, GARIC
+from fuzzyrl.agents.population import MemberDraws, Population
+
+Array = np.ndarray
+
+__all__ = ["GARICPopulation"]
+
+
+class GARICPopulation(Population[GARIC]):
+    """``n_agents`` GARIC learners trained together (see the module docstring)."""
+
+    member_class: ClassVar[type[Agent]] = GARIC
+
+    def _begin(self) -> None:
+        B, m = self.n_agents, self.members[0]
+        self.P = np.stack([a.fis.params for a in self.members])
+        self.aen_a = np.stack([a.aen_a for a in self.members])
+        self.aen_b = np.stack([a.aen_b for a in self.members])
+        self.aen_c = np.stack([a.aen_c for a in self.members])
+        self._groups = m._groups
+        self._lo, self._hi, self._dtype = m._lo, m._hi, m._dtype
+        self._ones = np.ones(B, dtype=np.intp)
+        self.r_hat = np.zeros(B)
+        self.s = np.zeros(B)
+        self.prev_v = np.full(B, np.nan)  # nan: the first step of a trial
+        self.prev_F = np.full(B, np.nan)
+        self.trace = np.zeros_like(self.P)
+        self.aen_traces = tuple(np.zeros_like(x) for x in (self.aen_b, self.aen_c, self.aen_a))
+        self.stats = np.zeros((3, B))  # steps, Σ r̂, Σ σ of the current episode
+
+    def _finish(self) -> None:
+        for i, a in enumerate(self.members):
+            a.fis.params[:] = self.P[i]
+            a.aen_a[...] = self.aen_a[i]
+            a.aen_b[...] = self.aen_b[i]
+            a.aen_c[...] = self.aen_c[i]
+
+    def _start(self, rows: Array, X: Array) -> None:
+        for x in (self.r_hat, self.s, self.trace, *self.aen_traces):
+            x[rows] = 0.0
+        self.prev_v[rows] = self.prev_F[rows] = np.nan
+        self.stats[:, rows] = 0.0
+
+    def _sigma(self) -> Array:
+        return self.config.sigma_scale * np.exp(-np.clip(self.r_hat, -1.0, 1.0))
+
+    def _aen_input(self, X: Array) -> Array:
+        """AEN inputs [B, n] (with the bias input) of the members' states."""
+        m, kind = self.members[0], self.config.aen_inputs
+        if kind == "state":
+            f = (X - m._mid) / m._half
+        else:
+            ev = self.fis.evaluate(X, params=self.P)
+            f = ev.strengths if kind == "strengths" else ev.memberships
+        return np.concatenate([f, np.ones((len(X), 1))], axis=1)
+
+    def _hidden_value(self, U: Array) -> tuple[Array, Array]:
+        Y = 1.0 / (1.0 + np.exp(-np.einsum("bhn,bn->bh", self.aen_a, U)))
+        return Y, np.einsum("bn,bn->b", self.aen_b, U) + np.einsum("bh,bh->b", self.aen_c, Y)
+
+    def _act(self, X: Array) -> list[Any]:
+        g = self.fis.gradient(X, params=self.P)
+        F, dF = g.outputs[:, 0], g.d_params[:, 0]
+        rho = self.config.sam_correlation
+        s = MemberDraws(self.rngs, self._ones).standard_normal(self.n_agents)
+        if rho > 0.0:
+            s = rho * self.s + (1.0 - rho * rho) ** 0.5 * s
+        self.s = s
+        F_applied = F + self._sigma() * s
+        U = self._aen_input(X)
+        Y, V = self._hidden_value(U)
+        self._t = (U, Y, V, F_applied, dF)
+        actions = np.clip(F_applied[:, None], self._lo, self._hi).astype(self._dtype)
+        return list(actions)
+
+    def _observe(
+        self,
+        X: Array,
+        rewards: Array,
+        X_next: Array,
+        terminated: Array,
+        failure: Array,
+    ) -> None:
+        cfg = self.config
+        U, Y, V, F, dF = self._t
+        r = np.where(failure, -1.0, 0.0)
+        if cfg.use_aen:
+            V1 = self._hidden_value(self._aen_input(X_next))[1]
+            r_hat = np.where(terminated, r - V, r + cfg.gamma * V1 - V)
+            es = [U, Y, (Y * (1.0 - Y) * np.sign(self.aen_c))[:, :, None] * U[:, None, :]]
+            if cfg.aen_trace > 0.0:
+                for trace, e in zip(self.aen_traces, es, strict=True):
+                    trace *= cfg.aen_trace
+                    trace += e
+                es = list(self.aen_traces)
+            weights = (self.aen_b, self.aen_c, self.aen_a)
+            rates = (cfg.beta, cfg.beta, cfg.beta_h)
+            for w, rate, e in zip(weights, rates, es, strict=True):
+                w += (rate * r_hat).reshape(-1, *(1,) * (e.ndim - 1)) * e
+        else:
+            r_hat = r
+        if cfg.dv_dF == "none":
+            direction = self.s
+        else:  # 0 on the first step of a trial (nan → 0)
+            direction = self.s * np.nan_to_num(np.sign((V - self.prev_v) * (F - self.prev_F)))
+        if cfg.trace > 0.0:
+            self.trace *= cfg.trace
+            self.trace += ((1.0 - cfg.trace) * direction)[:, None] * dF
+            self._update_asn(r_hat, self.trace)
+        else:
+            self._update_asn(r_hat * direction, dF)
+        self.prev_v, self.prev_F = V, F
+        self.r_hat = r_hat
+        self.stats += [np.ones_like(r_hat), r_hat, self._sigma()]
+
+    def _update_asn(self, gain: Array, dF: Array) -> None:
+        """:meth:`GARIC._update_asn` for the members whose ``gain`` is not 0."""
+        rows = np.flatnonzero(gain)
+        if not len(rows):
+            return
+        gain, dF = gain[rows], dF[rows]
+        for group in self._groups:
+            sl = group.slice
+            if group.triangles:
+                P = self.P[rows, sl].reshape(len(rows), -1, 3)
+                P += (dF[:, sl].reshape(P.shape) @ _CENTRE_SPREAD) * (
+                    gain[:, None, None] * group.rate
+                )
+                np.minimum(P[..., 0], P[..., 1] - group.min_spread, out=P[..., 0])
+                np.maximum(P[..., 2], P[..., 1] + group.min_spread, out=P[..., 2])
+                self.P[rows, sl] = P.reshape(len(rows), -1)
+            else:
+                self.P[rows, sl] += (gain[:, None] * group.rate) * dF[:, sl]
+
+    def _end(self, rows: Array) -> None:
+        self.prev_v[rows] = self.prev_F[rows] = np.nan
+
+    def _metrics(self, i: int) -> dict[str, float]:
+        n, r_hat, sigma = self.stats[:, i]
+        n = max(n, 1.0)
+        return {"mean_r_hat": float(r_hat / n), "mean_sigma": float(sigma / n)}
