@@ -14,9 +14,15 @@ Action Selection Network (ASN)
 
 Action Evaluation Network (AEN)
     ``y_i = g(Σ_j a_ij x_j)``, ``v = Σ_j b_j x_j + Σ_i c_i y_i``, g the logistic sigmoid [paper].
-    Inputs: the rulebase's inputs scaled to [−1, 1] by their ranges, plus a constant bias input
-    1 [ours]. ``hidden`` = 5 units [ours, Anderson 1989's value]; weights initialised uniform on
-    ``±init_scale`` from the agent's RNG [ours].
+    Inputs [ours], plus a constant bias input 1 [ours]: ``aen_inputs="state"`` — the rulebase's
+    inputs scaled to [−1, 1] by their ranges (the paper's "state variables"); ``"memberships"`` —
+    the ASN's layer-2 label memberships of the state; ``"strengths"`` — its layer-3 rule
+    strengths. The fuzzy features give the critic a local, box-like view of the state (as the
+    boxes of Barto et al.'s ACE); with the scaled state it learns an asymmetric, nearly linear
+    value from the first failures and the ASN does not learn (see the project notes).
+    ``hidden`` = 5 units [ours, Anderson 1989's value]; weights initialised uniform on
+    ``±init_scale`` from the agent's RNG [ours]. ``aen_trace`` > 0 gives the AEN updates
+    eligibility traces, TD(λ) [ours; 0 is the paper's TD(0)].
 
 Internal reinforcement [paper]
     ``r̂[t+1] = 0`` at the start of a trial; ``r[t+1] − v[t,t]`` when the env *terminates* (a
@@ -30,15 +36,24 @@ Internal reinforcement [paper]
 
 Stochastic Action Modifier (SAM)
     ``F' ~ N(F, σ)`` with ``σ = sigma_scale · exp(−r̂[t−1])`` [the exp form: paper; the scale in
-    newtons: ours], perturbation ``s = (F' − F)/σ`` [paper]; the env receives F' clipped to the
-    action space [ours].
+    newtons: ours; r̂ clipped to [−1, 1] there: ours], perturbation ``s = (F' − F)/σ`` [paper];
+    the env receives F' clipped to the action space [ours]. ``sam_correlation`` ρ > 0 draws
+    correlated perturbations ``s_t = ρ s_{t−1} + √(1−ρ²) ε_t`` [ours; 0 is the paper's].
 
 ASN learning [paper's working rule, spec §2]
     ``Δp = η r̂[t+1] s[t] sgn(∂v/∂F) ∂F/∂p``, with ``∂F/∂p`` analytic at the state of time t
     (through the LMOM and the softmin, :meth:`CompiledFIS.gradient`) and ``∂v/∂F`` estimated by
     the instantaneous ratio ``(v[t,t] − v[t−1,t−1]) / (F'(t) − F'(t−1))`` of the applied actions
     [which F: ours]; only its sign is used, and it is 0 (no update) on the first step of a trial
-    and when either difference is 0 [ours]. ``dv_dF="none"`` drops the factor (ablation).
+    and when either difference is 0 [ours]. ``dv_dF="none"`` drops the factor [ours]: then
+    ``r̂ s`` alone estimates ∂v/∂F (the SAM's perturbation correlated with the critic's
+    surprise), which is what learns in our runs — the ratio's sign follows the state's drift more
+    than the action's effect. ``trace`` λ > 0 replaces ``s ∂F/∂p`` by its eligibility trace
+    ``e ← λ e + (1 − λ) s sgn(∂v/∂F) ∂F/∂p`` (as Barto et al.'s ASE) [ours; 0 is the paper's]:
+    the force acts on θ only through θ̇, a step later, so a one-step rule credits the wrong
+    actions.
+    Rates are taken in coordinates where every variable's range has width 1 (see
+    :func:`_update_groups`) [ours].
     p ranges over the consequent labels (rate ``eta``) and the antecedent labels (rate
     ``eta_antecedent``) [separate rates: ours]. A triangle (a, b, c) is learnt as centre and
     spreads ``(c_C, s_L, s_R) = (b, b − a, c − b)`` [paper]: the engine's (a, b, c) gradient is
@@ -96,14 +111,17 @@ class GARICConfig(AgentConfig):
     #: paper's independent draws) [ours]
     sam_correlation: float = 0.0
     sigma_scale: float = 1.0  #: SAM σ = sigma_scale · exp(−r̂), newtons [scale: ours]
+    #: "r_hat": σ = sigma_scale · exp(−r̂[t−1]) (the paper's); "value": σ = sigma_scale ·
+    #: clip(−v[t,t], 0, 1), decreasing in the AEN's prediction (Gullapalli's SRV) [ours]
+    sam_sigma: str = "r_hat"
     dv_dF: str = "sign"  #: "sign" of the estimated ∂v/∂F (spec's rule) or "none" (ablation)
     #: decay λ of an eligibility trace of the ASN update (0: the paper's rule) [ours]
     trace: float = 0.0
     #: decay λ of eligibility traces of the AEN updates (TD(λ); 0: the paper's TD(0)) [ours]
     aen_trace: float = 0.0
     use_aen: bool = True  #: False: r̂ = r, no critic (ablation)
-    #: AEN inputs: "state" (the rulebase's inputs scaled to [-1, 1]) or "memberships" (the
-    #: ASN's layer-2 label memberships) [ours]
+    #: AEN inputs: "state" (the rulebase's inputs scaled to [-1, 1]), "memberships" (the ASN's
+    #: layer-2 label memberships) or "strengths" (its rule strengths) [ours]
     aen_inputs: str = "state"
     learn_consequents: bool = True
     learn_antecedents: bool = True
@@ -116,6 +134,8 @@ class GARICConfig(AgentConfig):
             raise ValueError(
                 f"aen_inputs must be 'state', 'memberships' or 'strengths', got {self.aen_inputs!r}"
             )
+        if self.sam_sigma not in ("r_hat", "value"):
+            raise ValueError(f"sam_sigma must be 'r_hat' or 'value', got {self.sam_sigma!r}")
         if self.hidden < 1:
             raise ValueError(f"hidden must be at least 1, got {self.hidden}")
 
@@ -181,7 +201,10 @@ class GARIC(Agent):
         g = self.fis.gradient(x[None, :])
         return float(g.outputs[0, 0]), g.d_params[0, 0]
 
-    def _sigma(self) -> float:
+    def _sigma(self, v: float) -> float:
+        """The SAM's σ: of the last r̂ (the paper's) or of the AEN's prediction v (SRV)."""
+        if self.config.sam_sigma == "value":
+            return self.config.sigma_scale * min(max(-v, 0.0), 1.0)
         # exp(−r̂) with r̂ clipped to [−1, 1]: σ within sigma_scale · [1/e, e] [the clip: ours]
         return self.config.sigma_scale * float(np.exp(-min(max(self._r_hat, -1.0), 1.0)))
 
@@ -206,16 +229,17 @@ class GARIC(Agent):
     def act(self, obs: Any) -> Array:
         x = self.inputs(obs)
         F, dF = self._asn(x)
-        sigma = self._sigma()
+        u = self._aen_input(x)
+        y = self._hidden(u)
+        v = self._value(u, y)
+        sigma = self._sigma(v)
         rho = self.config.sam_correlation
         s = float(self.rng.standard_normal())
         if rho > 0.0:
             s = rho * self._s + (1.0 - rho * rho) ** 0.5 * s
         self._s = s
         F_applied = F + sigma * s
-        u = self._aen_input(x)
-        y = self._hidden(u)
-        self._t = {"u": u, "y": y, "v": self._value(u, y), "F": F_applied, "s": s, "dF": dF}
+        self._t = {"u": u, "y": y, "v": v, "F": F_applied, "s": s, "dF": dF, "sigma": sigma}
         return self._action(F_applied)
 
     def _action(self, F: float) -> Array:
@@ -266,7 +290,7 @@ class GARIC(Agent):
             self._update_asn(r_hat * direction, t["dF"])
         self._prev_v, self._prev_F = v_tt, t["F"]
         self._r_hat = r_hat
-        self._stats.add(r_hat, self._sigma())
+        self._stats.add(r_hat, t["sigma"])
 
     def _dv_dF_sign(self, v: float, F: float) -> float:
         if self.config.dv_dF == "none":
@@ -292,9 +316,11 @@ class GARIC(Agent):
 
     def predict(self, obs: Any, deterministic: bool = True) -> Array:
         """The ASN's force (``deterministic``) or the SAM's perturbation of it (σ of the last r̂)."""
-        F, _ = self._asn(self.inputs(obs))
+        x = self.inputs(obs)
+        F, _ = self._asn(x)
         if not deterministic:
-            F += self._sigma() * float(self.rng.standard_normal())
+            u = self._aen_input(x)
+            F += self._sigma(self._value(u, self._hidden(u))) * float(self.rng.standard_normal())
         return self._action(F)
 
     def episode_metrics(self) -> dict[str, float]:

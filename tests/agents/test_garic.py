@@ -130,11 +130,14 @@ def test_internal_reinforcement_and_aen_updates_are_the_papers(base) -> None:
         np.testing.assert_allclose(
             agent.aen_a, a + 0.05 * r_hat * np.outer(y * (1 - y) * np.sign(c), u)
         )
-    # SAM: σ = sigma_scale · exp(−r̂), r̂ clipped to [−1, 1]
+    # SAM: σ = sigma_scale · exp(−r̂), r̂ clipped to [−1, 1] ...
     agent._r_hat = 0.3
-    assert agent._sigma() == pytest.approx(agent.config.sigma_scale * np.exp(-0.3))
+    assert agent._sigma(-0.5) == pytest.approx(agent.config.sigma_scale * np.exp(-0.3))
     agent._r_hat = -7.0
-    assert agent._sigma() == pytest.approx(agent.config.sigma_scale * np.e)
+    assert agent._sigma(-0.5) == pytest.approx(agent.config.sigma_scale * np.e)
+    # ... or of the AEN's prediction: sigma_scale · clip(−v, 0, 1)
+    srv = _agent(base, sam_sigma="value", sigma_scale=2.0)
+    assert [srv._sigma(v) for v in (0.3, -0.25, -4.0)] == [0.0, 0.5, 2.0]
 
 
 def test_without_the_aen_the_internal_reinforcement_is_the_failure_signal(base) -> None:
