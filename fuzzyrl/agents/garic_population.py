@@ -62,8 +62,12 @@ class GARICPopulation(Population[GARIC]):
         self.prev_v[rows] = self.prev_F[rows] = np.nan
         self.stats[:, rows] = 0.0
 
-    def _sigma(self) -> Array:
-        return self.config.sigma_scale * np.exp(-np.clip(self.r_hat, -1.0, 1.0))
+    def _sigma(self, V: Array) -> Array:
+        """The SAM's σ of every member: of its last r̂, or of its AEN's prediction ``V``."""
+        cfg = self.config
+        if cfg.sam_sigma == "value":
+            return cfg.sigma_scale * np.clip(-V, 0.0, 1.0)
+        return cfg.sigma_scale * np.exp(-np.clip(self.r_hat, -1.0, 1.0))
 
     def _aen_input(self, X: Array) -> Array:
         """AEN inputs [B, n] (with the bias input) of the members' states."""
@@ -82,15 +86,16 @@ class GARICPopulation(Population[GARIC]):
     def _act(self, X: Array) -> list[Any]:
         g = self.fis.gradient(X, params=self.P)
         F, dF = g.outputs[:, 0], g.d_params[:, 0]
+        U = self._aen_input(X)
+        Y, V = self._hidden_value(U)
+        sigma = self._sigma(V)
         rho = self.config.sam_correlation
         s = MemberDraws(self.rngs, self._ones).standard_normal(self.n_agents)
         if rho > 0.0:
             s = rho * self.s + (1.0 - rho * rho) ** 0.5 * s
         self.s = s
-        F_applied = F + self._sigma() * s
-        U = self._aen_input(X)
-        Y, V = self._hidden_value(U)
-        self._t = (U, Y, V, F_applied, dF)
+        F_applied = F + sigma * s
+        self._t = (U, Y, V, F_applied, dF, sigma)
         actions = np.clip(F_applied[:, None], self._lo, self._hi).astype(self._dtype)
         return list(actions)
 
@@ -103,7 +108,7 @@ class GARICPopulation(Population[GARIC]):
         failure: Array,
     ) -> None:
         cfg = self.config
-        U, Y, V, F, dF = self._t
+        U, Y, V, F, dF, sigma = self._t
         r = np.where(failure, -1.0, 0.0)
         if cfg.use_aen:
             V1 = self._hidden_value(self._aen_input(X_next))[1]
@@ -132,7 +137,7 @@ class GARICPopulation(Population[GARIC]):
             self._update_asn(r_hat * direction, dF)
         self.prev_v, self.prev_F = V, F
         self.r_hat = r_hat
-        self.stats += [np.ones_like(r_hat), r_hat, self._sigma()]
+        self.stats += [np.ones_like(r_hat), r_hat, sigma]
 
     def _update_asn(self, gain: Array, dF: Array) -> None:
         """:meth:`GARIC._update_asn` for the members whose ``gain`` is not 0."""

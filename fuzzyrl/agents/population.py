@@ -202,36 +202,33 @@ class Population(ABC, Generic[M]):
         return {}
 
     # -- training --------------------------------------------------------------------------------
-    def learn(self, envs: Sequence[Any], total_steps: int) -> list[list[EpisodeRecord]]:
-        """Train member ``i`` on ``envs[i]`` for ``total_steps`` more steps, all together.
+    def learn(self, envs: Any, total_steps: int) -> list[list[EpisodeRecord]]:
+        """Train every member for ``total_steps`` more steps, all together.
 
-        Member ``i`` ends up as ``members[i].learn(envs[i], total_steps=total_steps)`` would
-        have left it; returns each member's episode records (as :func:`fuzzyrl.train.loop.run`).
+        ``envs``: one single env a member (member ``i`` on ``envs[i]``), or a Gymnasium vector
+        env without autoreset (``AutoresetMode.DISABLED``, sub-env ``i`` for member ``i``) whose
+        ``reset(seed=[...], options={"reset_mask": mask})`` resets the masked sub-envs with
+        their own seeds, as ``SyncVectorEnv`` does. Member ``i`` ends up as
+        ``members[i].learn(env, total_steps=total_steps)`` would have left it on its own env;
+        returns each member's episode records (as :func:`fuzzyrl.train.loop.run`).
         """
         B = self.n_agents
-        if len(envs) != B:
-            raise ValueError(f"{len(envs)} envs for {B} members")
+        driver = _VectorDriver(envs) if hasattr(envs, "num_envs") else _ListDriver(envs)
+        if driver.n != B:
+            raise ValueError(f"{driver.n} envs for {B} members")
         records: list[list[EpisodeRecord]] = [[] for _ in range(B)]
         if total_steps <= 0:
             return records
         self._begin()
         t0 = np.array([m.num_timesteps for m in self.members])
-        obs = [self._reset(i, envs[i]) for i in range(B)]
         all_rows = np.arange(B)
+        obs = driver.reset(all_rows, self._episode_seeds(all_rows))
         X = self.inputs(obs)
         self._start(all_rows, X)
         ret = np.zeros(B)
         length = np.zeros(B, dtype=np.int64)
-        rewards = np.empty(B)
-        terminated = np.empty(B, dtype=bool)
-        truncated = np.empty(B, dtype=bool)
-        failure = np.empty(B, dtype=bool)
         for step in range(total_steps):
-            actions = self._act(X)
-            for i, (env, action) in enumerate(zip(envs, actions, strict=True)):
-                obs[i], r, te, tr, info = env.step(action)
-                rewards[i], terminated[i], truncated[i] = r, te, tr
-                failure[i] = info.get("failure", te)
+            obs, rewards, terminated, truncated, failure = driver.step(self._act(X))
             ret += rewards
             length += 1
             X_next = self.inputs(obs)
@@ -260,8 +257,8 @@ class Population(ABC, Generic[M]):
                 m.num_episodes += 1
                 ret[i], length[i] = 0.0, 0
             if not last and len(ended):
-                for i in ended:
-                    obs[i] = self._reset(i, envs[i])
+                obs = np.array(obs)
+                obs[ended] = driver.reset(ended, self._episode_seeds(ended))
                 X_next = self.inputs(obs)
                 self._start(ended, X_next[ended])
             X = X_next
@@ -270,7 +267,75 @@ class Population(ABC, Generic[M]):
         self._finish()
         return records
 
-    def _reset(self, i: int, env: Any) -> Any:
-        m = self.members[i]
-        obs, _ = env.reset(seed=episode_seed(m.seed, m.num_episodes))
-        return obs
+    def _episode_seeds(self, rows: Array) -> list[int]:
+        """The reset seeds of the members' next episodes (as the single loop's)."""
+        return [episode_seed(self.members[i].seed, self.members[i].num_episodes) for i in rows]
+
+
+class _ListDriver:
+    """One single env a member, stepped in turn."""
+
+    def __init__(self, envs: Sequence[Any]):
+        self.envs = list(envs)
+        self.n = len(self.envs)
+
+    def reset(self, rows: Array, seeds: list[int]) -> Array:
+        return np.array([self.envs[i].reset(seed=s)[0] for i, s in zip(rows, seeds, strict=True)])
+
+    def step(self, actions: list[Any]) -> tuple[Array, Array, Array, Array, Array]:
+        obs, rewards, terminated, truncated, failure = [], [], [], [], []
+        for env, action in zip(self.envs, actions, strict=True):
+            o, r, te, tr, info = env.step(action)
+            obs.append(o)
+            rewards.append(r)
+            terminated.append(te)
+            truncated.append(tr)
+            failure.append(info.get("failure", te))
+        return (
+            np.array(obs),
+            np.array(rewards, dtype=np.float64),
+            np.array(terminated, dtype=bool),
+            np.array(truncated, dtype=bool),
+            np.array(failure, dtype=bool),
+        )
+
+
+class _VectorDriver:
+    """A Gymnasium vector env without autoreset, its sub-envs reset one by one with their seeds."""
+
+    def __init__(self, env: Any):
+        from gymnasium.vector import AutoresetMode
+
+        mode = env.metadata.get("autoreset_mode")
+        if mode != AutoresetMode.DISABLED:
+            raise ValueError(
+                f"a population needs a vector env without autoreset (AutoresetMode.DISABLED), "
+                f"this one resets in mode {mode}: its sub-envs' new episodes would not start "
+                "from the members' own episode seeds"
+            )
+        self.env = env
+        self.n = env.num_envs
+
+    def reset(self, rows: Array, seeds: list[int]) -> Array:
+        per_env: list[int | None] = [None] * self.n
+        for i, s in zip(rows, seeds, strict=True):
+            per_env[i] = s
+        mask = np.zeros(self.n, dtype=bool)
+        mask[rows] = True
+        obs, _ = self.env.reset(seed=per_env, options={"reset_mask": mask})
+        return np.asarray(obs)[rows]
+
+    def step(self, actions: list[Any]) -> tuple[Array, Array, Array, Array, Array]:
+        obs, rewards, terminated, truncated, info = self.env.step(np.stack(actions))
+        terminated = np.asarray(terminated, dtype=bool)
+        failure = terminated.copy()
+        if "failure" in info:
+            known = info.get("_failure", np.ones(self.n, dtype=bool))
+            failure[known] = np.asarray(info["failure"], dtype=bool)[known]
+        return (
+            np.asarray(obs),
+            np.asarray(rewards, dtype=np.float64),
+            terminated,
+            np.asarray(truncated, dtype=bool),
+            failure,
+        )

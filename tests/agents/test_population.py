@@ -1,0 +1,165 @@
+"""Populations: member i trained in the batch ends as the single agent of seed seeds[i] alone."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.vector import AutoresetMode, SyncVectorEnv
+
+import envs  # noqa: F401 - registers the fuzzyrl/* ids
+from fuzzyrl import load_rulebase, rulebase_path
+from fuzzyrl.agents.fql import FQL, FQLConfig, FQLPopulation
+from fuzzyrl.agents.garic import GARIC, GARICConfig, detune
+from fuzzyrl.agents.garic_population import GARICPopulation
+from fuzzyrl.agents.population import MemberDraws
+from fuzzyrl.train.loop import run
+
+SEEDS = [3, 8, 21]
+STEPS = 300
+CARTPOLE = "fuzzyrl/CartPoleContinuous-v0"
+CARTPOLE_OBS = ("x", "x_dot", "theta", "theta_dot")
+TOL = 1e-9
+
+
+def _singles(cls, rulebase, env_id, config, steps=STEPS):
+    """The single agents of SEEDS, each trained alone by the loop, and their records."""
+    out = []
+    for seed in SEEDS:
+        env = gym.make(env_id)
+        agent = cls(rulebase, env.observation_space, env.action_space, seed=seed, config=config)
+        out.append((agent, run(agent, env, total_steps=steps, progress_bar=False)))
+    return out
+
+
+def _assert_same_run(pop_records, member, single, single_records, arrays):
+    assert len(pop_records) == len(single_records)
+    for got, want in zip(pop_records, single_records, strict=True):
+        assert got.row() == pytest.approx(want.row(), rel=TOL, abs=TOL)
+    assert len(pop_records) > 3  # several episodes: the resets of every episode were checked
+    assert member.rng.bit_generator.state == single.rng.bit_generator.state  # same draws
+    assert (member.num_timesteps, member.num_episodes) == (
+        single.num_timesteps,
+        single.num_episodes,
+    )
+    for name in arrays:
+        np.testing.assert_allclose(
+            getattr(member, name), getattr(single, name), rtol=TOL, atol=TOL, err_msg=name
+        )
+
+
+def _fql_box_rulebase():
+    rb = load_rulebase(rulebase_path("fql_cartpole"))
+    return rb.with_term_params({("push", "left"): (-10.0,), ("push", "right"): (10.0,)})
+
+
+FQL_CASES = {
+    # CartPole-v1 (Discrete: the vote of the rules' choices), ε-greedy decaying per episode
+    "discrete-epsilon": (
+        "CartPole-v1",
+        lambda: load_rulebase(rulebase_path("fql_cartpole")),
+        FQLConfig(epsilon=0.3, exploration_decay=0.9, q_init=100.0, learning_rate=0.05),
+    ),
+    # continuous force (the weighted sum of the candidates), Boltzmann: members' T diverge
+    "box-boltzmann": (
+        CARTPOLE,
+        _fql_box_rulebase,
+        FQLConfig(exploration="boltzmann", temperature=2.0, exploration_decay=0.8),
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(FQL_CASES))
+def test_fql_population_members_equal_the_single_agents(case):
+    env_id, make_rulebase, config = FQL_CASES[case]
+    rb = make_rulebase()
+    env = gym.make(env_id)
+    pop = FQLPopulation(rb, env.observation_space, env.action_space, seeds=SEEDS, config=config)
+    records = pop.learn([gym.make(env_id) for _ in SEEDS], total_steps=STEPS)
+    singles = _singles(FQL, rb, env_id, config)
+    for i, (single, single_records) in enumerate(singles):
+        member = pop.members[i]
+        _assert_same_run(records[i], member, single, single_records, ("q", "e"))
+        assert member.explorer.level == single.explorer.level
+        assert not np.allclose(member.q, config.q_init)  # it learned
+    assert not np.allclose(pop.members[0].q, pop.members[1].q)  # members are independent
+
+
+GARIC_CASES = {
+    "paper": GARICConfig(observation=CARTPOLE_OBS),
+    "traces-correlated-sam-strength-critic": GARICConfig(
+        observation=CARTPOLE_OBS,
+        trace=0.8,
+        aen_trace=0.5,
+        sam_correlation=0.5,
+        aen_inputs="strengths",
+        dv_dF="none",
+        sam_sigma="value",
+    ),
+}
+
+
+def _garic_rulebase():
+    return detune(load_rulebase(rulebase_path("cartpole_garic")), 0)
+
+
+@pytest.mark.parametrize("case", list(GARIC_CASES))
+def test_garic_population_members_equal_the_single_agents(case):
+    config = GARIC_CASES[case]
+    rb = _garic_rulebase()
+    env = gym.make(CARTPOLE)
+    pop = GARICPopulation(rb, env.observation_space, env.action_space, seeds=SEEDS, config=config)
+    records = pop.learn([gym.make(CARTPOLE) for _ in SEEDS], total_steps=STEPS)
+    start = rb.compile().params
+    for i, (single, single_records) in enumerate(_singles(GARIC, rb, CARTPOLE, config)):
+        member = pop.members[i]
+        _assert_same_run(records[i], member, single, single_records, ("aen_a", "aen_b", "aen_c"))
+        np.testing.assert_allclose(member.fis.params, single.fis.params, rtol=TOL, atol=TOL)
+        assert not np.allclose(member.fis.params, start)  # its ASN learned
+
+
+def test_a_vector_env_without_autoreset_gives_the_same_members_as_single_envs():
+    config = GARIC_CASES["paper"]
+    rb = _garic_rulebase()
+    vec = SyncVectorEnv(
+        [lambda: gym.make(CARTPOLE) for _ in SEEDS], autoreset_mode=AutoresetMode.DISABLED
+    )
+    pop = GARICPopulation(
+        rb, vec.single_observation_space, vec.single_action_space, n_agents=3, seed=5, config=config
+    )
+    records = pop.learn(vec, total_steps=200)
+    assert [m.seed for m in pop.members] == [5, 6, 7]
+    alone = GARICPopulation(
+        rb, vec.single_observation_space, vec.single_action_space, n_agents=3, seed=5, config=config
+    )
+    expected = alone.learn([gym.make(CARTPOLE) for _ in SEEDS], total_steps=200)
+    assert [[r.row() for r in rs] for rs in records] == [[r.row() for r in rs] for rs in expected]
+    for a, b in zip(pop.members, alone.members, strict=True):
+        np.testing.assert_array_equal(a.fis.params, b.fis.params)
+
+
+def test_a_vector_env_that_autoresets_is_refused():
+    vec = gym.make_vec(CARTPOLE, num_envs=2, vectorization_mode="vector_entry_point")
+    pop = GARICPopulation(
+        _garic_rulebase(),
+        vec.single_observation_space,
+        vec.single_action_space,
+        n_agents=2,
+        config=GARIC_CASES["paper"],
+    )
+    with pytest.raises(ValueError, match="without autoreset"):
+        pop.learn(vec, total_steps=10)
+
+
+def test_member_draws_give_each_member_its_own_stream():
+    counts = np.array([2, 0, 3])
+    draws = MemberDraws([np.random.default_rng(s) for s in (1, 2, 3)], counts)
+    u = draws.random((5, 4))
+    k = draws.integers(7, 5)
+    expected = [np.random.default_rng(s) for s in (1, 2, 3)]
+    want_u = np.concatenate([g.random((n, 4)) for g, n in zip(expected, counts, strict=True)])
+    want_k = np.concatenate([g.integers(7, size=n) for g, n in zip(expected, counts, strict=True)])
+    np.testing.assert_array_equal(u, want_u)
+    np.testing.assert_array_equal(k, want_k)
+    with pytest.raises(ValueError, match="rows"):
+        draws.random(4)
