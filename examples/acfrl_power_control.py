@@ -19,6 +19,7 @@ Writes to ``--out``:
 * ``learning_curves.png`` — exact cost of the deterministic actor during training (mean and range
   over seeds), the optimum as a line;
 * ``power_surface.png`` — the learned power p(b, i) of seed 0 beside the optimal policy's;
+* ``runs.jsonl`` — one line a finished run, as it finishes;
 * ``power_control_actor_tuned.yaml`` — the actor learned at ``--tuned-rate`` (seed 0), also
   written to ``--tuned-rulebase`` when given.
 
@@ -34,7 +35,7 @@ import argparse
 import json
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -296,7 +297,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--rates", default="0.1,0.2,0.3,0.4,0.5,0.6")
     parser.add_argument("--out", type=Path, required=True)
-    parser.add_argument("--steps", type=int, default=400_000, help="training steps a run")
+    parser.add_argument("--steps", type=int, default=200_000, help="training steps a run")
     parser.add_argument("--eval-steps", type=int, default=100_000)
     parser.add_argument("--curve-every", type=int, default=10_000)
     parser.add_argument("--rulebase", default=rulebase_path("power_control_actor"))
@@ -326,6 +327,9 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
         for (rate, _), fut in futures.items():
             run = fut.result()
             runs[rate].append(run)
+            with open(args.out / "runs.jsonl", "a", encoding="utf-8") as log:
+                record = {k: v for k, v in asdict(run).items() if k != "tuned_yaml"}
+                log.write(json.dumps(record) + "\n")
             print(
                 f"λ={rate:g} seed={run.seed}: exact {run.exact_cost:.4f} "
                 f"(optimum {base[rate]['exact']['optimal']:.4f}), simulated {run.sim_cost:.4f}, "
