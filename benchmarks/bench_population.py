@@ -1,0 +1,213 @@
+"""Populations: 64 agents trained as one batched program vs 64 sequential runs, same steps.
+
+    python benchmarks/bench_population.py --out DIR [--agents 64] [--steps 300]
+
+For FQL (``fql_cartpole`` on Gymnasium's ``CartPole-v1``) and GARIC (the detuned 13-rule base on
+``fuzzyrl/CartPoleContinuous-v0``): ``--agents`` single agents (seeds 0, 1, ...) trained one
+after the other by :func:`fuzzyrl.train.loop.run`, each on its own env for ``--steps`` steps,
+against the population of the same seeds (:mod:`fuzzyrl.agents.population`) for the same steps,
+
+* **list**: over one single env a member (``gym.make``), stepped in turn;
+* **vector**: over the env's native vector env, extended here with what a population needs and
+  the native cart-pole vector envs lack — no autoreset and ``reset(seed=[...],
+  options={"reset_mask": mask})`` resetting sub-env ``i`` as the single env resets with that
+  seed (:func:`seeded_resets`; a stand-in for that env feature, not part of the library).
+
+Both populations are checked against the sequential runs (records, learned arrays and RNG
+states; 1e-9): ``identical`` in the results. Times are CPU (process) time — the machine is
+shared; wall-clock is reported too. ``DIR/results.json``::
+
+    {"speedup": {"fql": ..., "garic": ...},             # vector population vs sequential runs
+     "agent_steps_per_s": {"fql": ..., "garic": ...},   # of the vector population
+     "learners": {"fql": {...every mode's times, speedups and rates...}, "garic": {...}}}
+
+Not a test: timings belong here.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from gymnasium.envs.classic_control.cartpole import CartPoleVectorEnv
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode
+
+import envs  # noqa: F401 - registers the fuzzyrl/* ids
+from envs.cartpole_continuous import CartPoleContinuousVectorEnv
+from fuzzyrl import load_rulebase, rulebase_path
+from fuzzyrl.agents.fql import FQL, FQLConfig, FQLPopulation
+from fuzzyrl.agents.garic import GARIC, GARICConfig, detune
+from fuzzyrl.agents.garic_population import GARICPopulation
+from fuzzyrl.train.loop import run
+
+TOL = 1e-9
+
+
+def seeded_resets(base: type) -> type:
+    """``base`` (a native cart-pole vector env) without autoreset, reset sub-env by sub-env.
+
+    ``reset(seed=[...], options={"reset_mask": mask})`` draws sub-env ``i``'s start state as the
+    single cart-pole's ``reset(seed=seed[i])`` does (uniform on ±0.05 from
+    ``gymnasium.utils.seeding.np_random(seed[i])``). Writes the env's ``state``, ``steps`` and
+    ``prev_done`` arrays: a stand-in for the feature in the env itself.
+    """
+
+    class SeededResets(base):  # type: ignore[misc, valid-type]
+        metadata = {**base.metadata, "autoreset_mode": AutoresetMode.DISABLED}
+
+        def reset(
+            self, *, seed: Any = None, options: dict[str, Any] | None = None
+        ) -> tuple[np.ndarray, dict[str, Any]]:
+            if self.state is None:
+                super().reset(seed=0)
+            mask = (options or {}).get("reset_mask", np.ones(self.num_envs, dtype=bool))
+            seeds = seed if isinstance(seed, list) else [seed] * self.num_envs
+            for i in np.flatnonzero(mask):
+                rng, _ = seeding.np_random(seeds[i])
+                self.state[:, i] = rng.uniform(-0.05, 0.05, size=(4,))
+            self.steps[mask] = 0
+            self.prev_done[mask] = False
+            return self.state.T.astype(np.float32), {}
+
+    return SeededResets
+
+
+def _garic_rulebase() -> Any:
+    return detune(load_rulebase(rulebase_path("cartpole_garic")), 0)
+
+
+#: learner → (agent class, population class, env id, native vector env, rulebase, config)
+LEARNERS: dict[str, tuple[type, type, str, type, Callable[[], Any], Any]] = {
+    "fql": (
+        FQL,
+        FQLPopulation,
+        "CartPole-v1",
+        CartPoleVectorEnv,
+        lambda: load_rulebase(rulebase_path("fql_cartpole")),
+        FQLConfig(gamma=0.99, learning_rate=0.05, trace_decay=0.9, epsilon=0.1, q_init=100.0),
+    ),
+    "garic": (
+        GARIC,
+        GARICPopulation,
+        "fuzzyrl/CartPoleContinuous-v0",
+        CartPoleContinuousVectorEnv,
+        _garic_rulebase,
+        GARICConfig(observation=("x", "x_dot", "theta", "theta_dot")),
+    ),
+}
+
+
+def _timed(fn: Callable[[], Any]) -> tuple[Any, float, float]:
+    w, c = time.perf_counter(), time.process_time()
+    out = fn()
+    return out, time.process_time() - c, time.perf_counter() - w
+
+
+def _learned(agent: Any) -> list[np.ndarray]:
+    names = ("q", "e") if isinstance(agent, FQL) else ("aen_a", "aen_b", "aen_c")
+    return [agent.fis.params, *(getattr(agent, n) for n in names)]
+
+
+def _same(singles: list[tuple[Any, list]], pop: Any, records: list[list]) -> bool:
+    for (agent, recs), member, mrecs in zip(singles, pop.members, records, strict=True):
+        if (
+            len(recs) != len(mrecs)
+            or member.rng.bit_generator.state != agent.rng.bit_generator.state
+        ):
+            return False
+        for a, b in zip(recs, mrecs, strict=True):
+            ra, rb = a.row(), b.row()
+            if ra.keys() != rb.keys() or not np.allclose(
+                list(ra.values()), list(rb.values()), rtol=TOL, atol=TOL
+            ):
+                return False
+        for x, y in zip(_learned(agent), _learned(member), strict=True):
+            if not np.allclose(x, y, rtol=TOL, atol=TOL):
+                return False
+    return True
+
+
+def bench(name: str, n_agents: int, steps: int) -> dict[str, Any]:
+    agent_cls, pop_cls, env_id, vector_cls, make_rulebase, config = LEARNERS[name]
+    rb = make_rulebase()
+    env = gym.make(env_id)
+    spaces = (env.observation_space, env.action_space)
+    seeds = list(range(n_agents))
+
+    singles: list[tuple[Any, list]] = []
+    cpu_seq = wall_seq = 0.0
+    for seed in seeds:
+        agent = agent_cls(rb, *spaces, seed=seed, config=config)
+        single_env = gym.make(env_id)
+        recs, cpu, wall = _timed(
+            lambda a=agent, e=single_env: run(a, e, total_steps=steps, progress_bar=False)
+        )
+        singles.append((agent, recs))
+        cpu_seq += cpu
+        wall_seq += wall
+
+    out: dict[str, Any] = {
+        "env": env_id,
+        "agents": n_agents,
+        "steps": steps,
+        "sequential": {"cpu_s": cpu_seq, "wall_s": wall_seq},
+    }
+    drivers = {
+        "list": lambda: [gym.make(env_id) for _ in seeds],
+        "vector": lambda: seeded_resets(vector_cls)(num_envs=n_agents),
+    }
+    for mode, make_envs in drivers.items():
+        pop = pop_cls(rb, *spaces, seeds=seeds, config=config)
+        batch = make_envs()
+        records, cpu, wall = _timed(lambda p=pop, b=batch: p.learn(b, total_steps=steps))
+        out[mode] = {
+            "cpu_s": cpu,
+            "wall_s": wall,
+            "speedup": cpu_seq / cpu,
+            "speedup_wall": wall_seq / wall,
+            "agent_steps_per_s": n_agents * steps / cpu,
+            "identical": _same(singles, pop, records),
+        }
+    out["sequential"]["agent_steps_per_s"] = n_agents * steps / cpu_seq
+    return out
+
+
+def main(argv: list[str] | None = None) -> dict[str, Any]:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, required=True)
+    parser.add_argument("--agents", type=int, default=64)
+    parser.add_argument("--steps", type=int, default=300)
+    parser.add_argument("--learners", nargs="+", default=list(LEARNERS), choices=list(LEARNERS))
+    args = parser.parse_args(argv)
+    learners = {}
+    for name in args.learners:
+        learners[name] = r = bench(name, args.agents, args.steps)
+        print(
+            f"{name}: sequential {r['sequential']['agent_steps_per_s']:.0f} agent-steps/s; "
+            + "; ".join(
+                f"{m} population {r[m]['agent_steps_per_s']:.0f} agent-steps/s, "
+                f"{r[m]['speedup']:.1f}x (wall {r[m]['speedup_wall']:.1f}x), "
+                f"identical {r[m]['identical']}"
+                for m in ("list", "vector")
+            ),
+            flush=True,
+        )
+    results = {
+        "speedup": {k: v["vector"]["speedup"] for k, v in learners.items()},
+        "agent_steps_per_s": {k: v["vector"]["agent_steps_per_s"] for k, v in learners.items()},
+        "learners": learners,
+    }
+    args.out.mkdir(parents=True, exist_ok=True)
+    (args.out / "results.json").write_text(json.dumps(results, indent=1))
+    return results
+
+
+if __name__ == "__main__":
+    main()
