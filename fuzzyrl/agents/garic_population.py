@@ -7,9 +7,11 @@ member's recommended force F and ∂F/∂p at its own state with its own paramet
 update of :class:`~fuzzyrl.agents.garic.GARIC` (whose docstring has the equations) run on the
 stacked arrays; each member draws its SAM perturbation from its own generator.
 
-The single agent computes F and ∂F/∂p with its triangle/LMOM kernel when the rulebase allows
-it, the population with the engine: the same numbers up to rounding (the GARIC tests check the
-kernel against the engine), so a member agrees with its single agent to ~1e-12, not bit for bit.
+For the GARIC family of rulebases (where the single agent uses its triangle/LMOM kernel)
+:class:`_PopulationKernel` computes F and ∂F/∂p of all members at once, on ``P`` itself, with
+the single kernel's equations over a leading member axis; other rulebases take the engine's
+population gradient. Batched sums may round differently in the last bit, so a member agrees
+with its single agent to ~1e-12, not bit for bit.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from fuzzyrl.agents.base import Agent
-from fuzzyrl.agents.garic import _CENTRE_SPREAD, GARIC
+from fuzzyrl.agents.garic import _CENTRE_SPREAD, GARIC, _TriangleLMOMKernel
 from fuzzyrl.agents.population import MemberDraws, Population
 
 Array = np.ndarray
@@ -39,6 +41,7 @@ class GARICPopulation(Population[GARIC]):
         self.aen_b = np.stack([a.aen_b for a in self.members])
         self.aen_c = np.stack([a.aen_c for a in self.members])
         self._groups = m._groups
+        self._kernel = None if m._kernel is None else _PopulationKernel(m._kernel)
         self._lo, self._hi, self._dtype = m._lo, m._hi, m._dtype
         self._ones = np.ones(B, dtype=np.intp)
         self.r_hat = np.zeros(B)
@@ -84,8 +87,11 @@ class GARICPopulation(Population[GARIC]):
         return Y, np.einsum("bn,bn->b", self.aen_b, U) + np.einsum("bh,bh->b", self.aen_c, Y)
 
     def _act(self, X: Array) -> list[Any]:
-        g = self.fis.gradient(X, params=self.P)
-        F, dF = g.outputs[:, 0], g.d_params[:, 0]
+        if self._kernel is not None:
+            F, dF = self._kernel(self.P, X)
+        else:
+            g = self.fis.gradient(X, params=self.P)
+            F, dF = g.outputs[:, 0], g.d_params[:, 0]
         U = self._aen_input(X)
         Y, V = self._hidden_value(U)
         sigma = self._sigma(V)
@@ -165,3 +171,65 @@ class GARICPopulation(Population[GARIC]):
         n, r_hat, sigma = self.stats[:, i]
         n = max(n, 1.0)
         return {"mean_r_hat": float(r_hat / n), "mean_sigma": float(sigma / n)}
+
+
+class _PopulationKernel:
+    """F [B] and ∂F/∂p [B, n_params] of every member for the GARIC family of rulebases.
+
+    The equations of :class:`~fuzzyrl.agents.garic._TriangleLMOMKernel` (whose compiled
+    constants it reads) with a leading member axis: antecedent triangles ``a, b, c [B, n_t]``
+    and consequent triangles from each member's row of ``P``.
+    """
+
+    def __init__(self, single: _TriangleLMOMKernel):
+        self.k1 = single
+        self.n_t = single.a.size
+
+    def __call__(self, P: Array, X: Array) -> tuple[Array, Array]:
+        k1 = self.k1
+        B = len(P)
+        T = P[:, k1.in_slice].reshape(B, -1, 3)
+        a, b, c = T[..., 0], T[..., 1], T[..., 2]
+        x = np.minimum(np.maximum(X[:, k1.vars], k1.lo), k1.hi)
+        xa, cx = x - a, c - x
+        il, ir = 1.0 / (b - a), 1.0 / (c - b)
+        me = np.full((B, self.n_t + 1), 1000.0)
+        np.maximum(np.minimum(xa * il, cx * ir), 0.0, out=me[:, :-1])
+        G = me[:, k1.ant_idx]  # [B, R, S]
+        if k1.softmin:
+            e = np.exp(G * -k1.k)
+            se = e.sum(axis=2)
+            w_raw = (G * e).sum(axis=2) / se
+        else:
+            w_raw = G.min(axis=2)
+        w = w_raw if k1.weights is None else w_raw * k1.weights
+        MH = P[:, k1.out_slice].reshape(B, -1, 3)[:, k1.cterm] @ k1._mid_half  # [B, R, 2]
+        half = MH[..., 1]
+        z = MH[..., 0] + w * half
+        S = w.sum(axis=1)
+        grad = np.zeros(P.shape)
+        fired = S > 0.0
+        S = np.where(fired, S, 1.0)
+        F = np.where(fired, (w * z).sum(axis=1) / S, k1.default)
+        dF_dw = (z - F[:, None] + w * half) / S[:, None]
+        if k1.weights is not None:
+            dF_dw *= k1.weights
+        kw = w / S[:, None]
+        grad[:, k1.out_slice] = (
+            (kw @ k1.onehot.T)[..., None] * k1._c1 + ((w * kw) @ k1.onehot.T)[..., None] * k1._c2
+        ).reshape(B, -1)
+        if k1.softmin:
+            J = e * (1.0 - k1.k * (G - w_raw[..., None])) * (dF_dw / se)[..., None]
+        else:
+            J = np.zeros_like(G)
+            np.put_along_axis(J, G.argmin(axis=2)[..., None], dF_dw[..., None], axis=2)
+        g = J.reshape(B, -1) @ k1.scatter  # [B, n_t]
+        xb = xa - (b - a)
+        gl = ((xa > 0.0) & (xb < 0.0)) * (g * il * il)
+        gr = ((xb >= 0.0) & (cx > 0.0)) * (g * ir * ir)
+        dmu = grad[:, k1.in_slice].reshape(B, -1, 3)
+        dmu[..., 0] = gl * xb
+        dmu[..., 1] = gr * cx - gl * xa
+        dmu[..., 2] = gr * xb
+        grad[~fired] = 0.0
+        return F, grad
