@@ -272,7 +272,7 @@ class FQLPopulation(Population[FQL]):
         self.e[rows] = 0.0
         self.w[rows] = self.fis.strengths(X)
 
-    def _act(self, X: Array) -> list[Any]:
+    def _act(self, X: Array) -> Array:
         B, J = self.n_agents, len(self.candidates)
         owner, rule, phi, counts = self._firing(self.w)
         m = self.members[0]
@@ -283,13 +283,13 @@ class FQLPopulation(Population[FQL]):
         space = self.action_space
         if m.discrete:
             votes = np.bincount(owner * J + k, weights=phi, minlength=B * J).reshape(B, J)
-            actions = [int(space.start + a) for a in np.argmax(votes, axis=1)]
+            actions = space.start + np.argmax(votes, axis=1)
             for i in np.flatnonzero(counts == 0):
-                actions[i] = int(space.start + self.rngs[i].integers(space.n))
+                actions[i] = space.start + self.rngs[i].integers(space.n)
             return actions
         a = np.bincount(owner, weights=phi * self.candidates[k], minlength=B)
         a[counts == 0] = m._default
-        return list(np.clip(a[:, None], space.low, space.high).astype(space.dtype))
+        return np.minimum(np.maximum(a[:, None], space.low), space.high).astype(space.dtype)
 
     def _observe(
         self,

@@ -16,7 +16,7 @@ with its single agent to ~1e-12, not bit for bit.
 
 from __future__ import annotations
 
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
@@ -43,7 +43,7 @@ class GARICPopulation(Population[GARIC]):
         self._groups = m._groups
         self._kernel = None if m._kernel is None else _PopulationKernel(m._kernel)
         self._lo, self._hi, self._dtype = m._lo, m._hi, m._dtype
-        self._ones = np.ones(B, dtype=np.intp)
+        self._ones = [1] * B
         self.r_hat = np.zeros(B)
         self.s = np.zeros(B)
         self.prev_v = np.full(B, np.nan)  # nan: the first step of a trial
@@ -86,7 +86,7 @@ class GARICPopulation(Population[GARIC]):
         Y = 1.0 / (1.0 + np.exp(-np.einsum("bhn,bn->bh", self.aen_a, U)))
         return Y, np.einsum("bn,bn->b", self.aen_b, U) + np.einsum("bh,bh->b", self.aen_c, Y)
 
-    def _act(self, X: Array) -> list[Any]:
+    def _act(self, X: Array) -> Array:
         if self._kernel is not None:
             F, dF = self._kernel(self.P, X)
         else:
@@ -102,8 +102,7 @@ class GARICPopulation(Population[GARIC]):
         self.s = s
         F_applied = F + sigma * s
         self._t = (U, Y, V, F_applied, dF, sigma)
-        actions = np.clip(F_applied[:, None], self._lo, self._hi).astype(self._dtype)
-        return list(actions)
+        return np.minimum(np.maximum(F_applied[:, None], self._lo), self._hi).astype(self._dtype)
 
     def _observe(
         self,

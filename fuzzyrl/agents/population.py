@@ -62,9 +62,9 @@ class MemberDraws:
         Rows of each member, ``[len(rngs)]``.
     """
 
-    def __init__(self, rngs: Sequence[np.random.Generator], counts: Array):
+    def __init__(self, rngs: Sequence[np.random.Generator], counts: Array | Sequence[int]):
         self.rngs = rngs
-        self.counts = [int(n) for n in counts]
+        self.counts = counts.tolist() if isinstance(counts, np.ndarray) else list(counts)
 
     def _draw(self, method: str, size: Any, *args: Any) -> Array:
         shape = tuple(np.atleast_1d(size))
@@ -85,7 +85,9 @@ class MemberDraws:
         return self._draw("integers", size, high)
 
     def standard_normal(self, size: Any) -> Array:
-        """Standard normal draws."""
+        """Standard normal draws (one scalar draw a member when every member has one row)."""
+        if np.ndim(size) == 0 and size == len(self.rngs) and all(n == 1 for n in self.counts):
+            return np.array([rng.standard_normal() for rng in self.rngs])
         return self._draw("standard_normal", size)
 
 
@@ -180,8 +182,8 @@ class Population(ABC, Generic[M]):
         """Episodes begin for the members ``rows`` in states ``X[len(rows), n_inputs]``."""
 
     @abstractmethod
-    def _act(self, X: Array) -> list[Any]:
-        """Every member's action (with exploration) in its state ``X[B, n_inputs]``."""
+    def _act(self, X: Array) -> Array:
+        """Every member's action (with exploration) in its state ``X[B, n_inputs]``, a row each."""
 
     @abstractmethod
     def _observe(
@@ -282,7 +284,7 @@ class _ListDriver:
     def reset(self, rows: Array, seeds: list[int]) -> Array:
         return np.array([self.envs[i].reset(seed=s)[0] for i, s in zip(rows, seeds, strict=True)])
 
-    def step(self, actions: list[Any]) -> tuple[Array, Array, Array, Array, Array]:
+    def step(self, actions: Array) -> tuple[Array, Array, Array, Array, Array]:
         obs, rewards, terminated, truncated, failure = [], [], [], [], []
         for env, action in zip(self.envs, actions, strict=True):
             o, r, te, tr, info = env.step(action)
@@ -325,8 +327,8 @@ class _VectorDriver:
         obs, _ = self.env.reset(seed=per_env, options={"reset_mask": mask})
         return np.asarray(obs)[rows]
 
-    def step(self, actions: list[Any]) -> tuple[Array, Array, Array, Array, Array]:
-        obs, rewards, terminated, truncated, info = self.env.step(np.stack(actions))
+    def step(self, actions: Array) -> tuple[Array, Array, Array, Array, Array]:
+        obs, rewards, terminated, truncated, info = self.env.step(actions)
         terminated = np.asarray(terminated, dtype=bool)
         failure = terminated.copy()
         if "failure" in info:
