@@ -19,7 +19,8 @@ made on first use) as a subprocess, given the rulebase as FLL text
 If ``OPENBLAS_CORETYPE`` or ``OPENBLAS_L2_SIZE`` is set (see the machine notes), the script
 re-runs itself with both unset, in its own process only.
 
-Usage: ``python benchmarks/bench_inference.py --out runs/bench [--quick]``
+Usage: ``python benchmarks/bench_inference.py --out runs/bench [--quick] [--clock cpu]``
+(``--clock cpu`` times by this process's CPU time: steadier when other jobs share the cores).
 """
 
 from __future__ import annotations
@@ -80,15 +81,20 @@ def full_grid(n_inputs: int, n_terms: int, defuzzifier: str = "centroid") -> Rul
 
 
 # -- timing -------------------------------------------------------------------------------------
+#: the clock: wall time, or (``--clock cpu``) this process's CPU time, steadier on a shared machine
+CLOCKS = {"wall": "perf_counter", "cpu": "process_time"}
+clock = time.perf_counter
+
+
 def seconds(fn: Callable[[], object], repeat: int, number: int = 1) -> float:
     """Best of ``repeat`` runs of the mean of ``number`` calls (seconds a call)."""
     fn()
     best = np.inf
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = clock()
         for _ in range(number):
             fn()
-        best = min(best, (time.perf_counter() - t) / number)
+        best = min(best, (clock() - t) / number)
     return best
 
 
@@ -175,14 +181,15 @@ def batch():
         engine.input_variable(name).value = X[:, i]
     engine.process()
     return np.asarray(out.value, dtype=float)
+clock = getattr(time, job["clock"])
 def best(fn, repeat, number=1):
     fn()
     b = float("inf")
     for _ in range(repeat):
-        t = time.perf_counter()
+        t = clock()
         for _ in range(number):
             fn()
-        b = min(b, (time.perf_counter() - t) / number)
+        b = min(b, (clock() - t) / number)
     return b
 result = {"version": fl.__version__}
 if job["mode"] == "batch":
@@ -234,6 +241,7 @@ def run_fuzzylite(rb: RuleBase, X: np.ndarray, mode: str, repeat: int, number: i
             "mode": mode,
             "repeat": repeat,
             "number": number,
+            "clock": clock.__name__,
         }
         proc = subprocess.run(
             [python, "-c", _WORKER], input=json.dumps(job), capture_output=True, text=True
@@ -348,9 +356,9 @@ def case_large(table: list, n_rows: int, repeat: int) -> dict:
     X = np.random.default_rng(1).uniform(0.0, 1.0, (n_rows, 5))
     for defuzzifier in ("centroid", "wavg"):
         rb = full_grid(5, 7, defuzzifier)
-        t = time.perf_counter()
+        t = clock()
         fis = rb.compile()
-        compile_s = time.perf_counter() - t
+        compile_s = clock() - t
         case = f"5x7 grid, {len(rb.rules)} rules"
         row(
             table,
@@ -420,7 +428,12 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", metavar="DIR", required=True, help="where results.json goes")
     parser.add_argument("--quick", action="store_true", help="fewer rows and repeats")
+    parser.add_argument(
+        "--clock", choices=CLOCKS, default="wall", help="wall time (default) or CPU time"
+    )
     args = parser.parse_args(argv)
+    global clock
+    clock = getattr(time, CLOCKS[args.clock])
     if any(v in os.environ for v in OPENBLAS_VARS):
         env = {k: v for k, v in os.environ.items() if k not in OPENBLAS_VARS}
         print(f"unsetting {', '.join(OPENBLAS_VARS)} for this benchmark run", flush=True)
@@ -433,12 +446,16 @@ def main(argv: list[str] | None = None) -> int:
         "machine": platform.machine(),
     }
     extra["cores"] = os.cpu_count()
+    extra["clock"] = args.clock
+    if hasattr(os, "getloadavg"):
+        extra["load_average"] = os.getloadavg()
     extra["batch"] = case_batch(
         table, 2000 if args.quick else 10_000, repeat, 100 if args.quick else 500
     )
     extra["single"] = case_single(table, 2000 if args.quick else 20_000, repeat)
     extra.update(case_large(table, 200 if args.quick else 2000, max(2, repeat // 2)))
     summary = ratios(table, extra)
+    print(f"clock: {args.clock}; load average: {extra.get('load_average', '?')}\n")
     print_table(table, summary)
     print("\nmax |output - fuzzyrl's| on the batch case:")
     for name, diff in extra["batch"]["max_abs_difference_to_fuzzyrl"].items():
