@@ -92,7 +92,11 @@ class MemberDraws:
 
 
 def select(
-    kind: str, levels: Array, q: Array, counts: Array, rngs: Sequence[np.random.Generator]
+    kind: str,
+    levels: Array,
+    q: Array,
+    counts: Array | Sequence[int],
+    rngs: Sequence[np.random.Generator],
 ) -> Array:
     """ε-greedy or Boltzmann choices for rows ``q[N, A]`` of members with their own ε (or T).
 
@@ -100,6 +104,7 @@ def select(
     ``levels[i]`` and whose generator is ``rngs[i]``; each member draws what
     :meth:`~fuzzyrl.agents.exploration.Explorer.select` would draw on its rows alone.
     """
+    counts = np.asarray(counts)
     if kind == "epsilon_greedy":
         return epsilon_greedy(q, np.repeat(levels, counts), MemberDraws(rngs, counts))
     out = np.empty(len(q), dtype=np.intp)

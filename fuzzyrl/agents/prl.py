@@ -31,11 +31,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from fuzzyrl.agents.exploration import ExplorationConfig, greedy
+from fuzzyrl.agents.population import MemberDraws, select
 from fuzzyrl.fuzzy.model import RuleBase
 
 Array = np.ndarray
 
-__all__ = ["PRLConfig", "PerceptionQ"]
+__all__ = ["PRLConfig", "PerceptionQ", "PerceptionQPopulation"]
 
 
 @dataclass
@@ -135,3 +136,92 @@ class PerceptionQ:
     def rulebase(self) -> RuleBase:
         """The perception rulebase with the learned θ."""
         return self.fis.to_rulebase()
+
+
+class PerceptionQPopulation:
+    """``n_agents`` independent :class:`PerceptionQ` learners, evaluated and updated as one batch.
+
+    Member ``i`` is ``PerceptionQ(rulebase, config, rngs[i])``: fed the same candidates and
+    rewards, it makes the same choices (from its own generator, drawing what the single learner
+    draws) and learns the same θ (to rounding: ~1e-12). The rule strengths do not depend on θ,
+    so one ``fis.strengths`` call scores all members' candidates; θ and the traces are stacked
+    ``[B, M]``. Every member scores the same number ``n`` of candidates a step.
+
+    Parameters
+    ----------
+    rulebase, config
+        As for :class:`PerceptionQ`; every member gets the same.
+    rngs
+        One generator a member (``n_agents`` of them).
+
+    Attributes
+    ----------
+    members : list of PerceptionQ
+        The members; their θ are written back by :meth:`sync`.
+    theta, e : ndarray [B, M]
+        Every member's θ and eligibility trace.
+    """
+
+    def __init__(self, rulebase: RuleBase, config: PRLConfig, rngs: list[np.random.Generator]):
+        self.members = [PerceptionQ(rulebase, config, rng) for rng in rngs]
+        self.config = config
+        self.rngs = rngs
+        first = self.members[0]
+        self.fis = first.fis
+        self._rule_term = first._rule_term
+        self._theta_index = first._theta_index
+        self.theta = np.stack([m.theta for m in self.members])
+        self.e = np.zeros_like(self.theta)
+        self._one_row = [1] * len(rngs)
+
+    @property
+    def n_agents(self) -> int:
+        return len(self.members)
+
+    def features(self, X: Array) -> Array:
+        """``w(s, a)`` per θ of every member's candidates ``X[B, n, n_inputs]`` → ``[B, n, M]``."""
+        X = np.asarray(X, dtype=float)
+        B, n = X.shape[:2]
+        return self.members[0].features(X.reshape(B * n, -1)).reshape(B, n, -1)
+
+    def values(self, features: Array) -> Array:
+        """``Q = features · θ`` of each member's rows ``features[B, ..., M]`` → ``[B, ...]``."""
+        return np.einsum("b...m,bm->b...", features, self.theta)
+
+    def choose(self, X: Array, explore: bool = True) -> tuple[Array, Array]:
+        """Every member's chosen candidate index ``[B]`` among ``X[B, n, n_inputs]``, and the
+        features ``[B, n, M]`` (``explore=False``: the best, random tie-break)."""
+        F = self.features(X)
+        q = self.values(F)
+        if explore:
+            levels = np.array([m.explorer.level for m in self.members])
+            kind = self.members[0].explorer.kind
+            k = select(kind, levels, q, self._one_row, self.rngs)
+        else:
+            k = greedy(q, MemberDraws(self.rngs, self._one_row))
+        return k, F
+
+    def start_episode(self, rows: Array | None = None) -> None:
+        """Clear the eligibility traces of the members ``rows`` (all by default)."""
+        self.e[slice(None) if rows is None else rows] = 0.0
+
+    def update(self, chosen: Array, rewards: Array, next_features: Array, terminal: Array) -> Array:
+        """One TD(λ) step of every member; returns δ ``[B]``.
+
+        ``chosen[B, M]``: the features of each member's chosen candidate; ``next_features[B, n,
+        M]``: its next state's candidates, ignored where ``terminal[B]`` (``None`` in
+        :meth:`PerceptionQ.update`).
+        """
+        c = self.config
+        q_next = np.where(terminal, 0.0, self.values(next_features).max(axis=1))
+        delta = np.asarray(rewards, dtype=float) + c.gamma * q_next - self.values(chosen)
+        self.e *= c.gamma * c.trace_decay
+        self.e += chosen
+        self.theta += (c.learning_rate * delta)[:, None] * self.e
+        return delta
+
+    def sync(self) -> None:
+        """Write every member's θ and trace back into its :class:`PerceptionQ`."""
+        for m, theta, e in zip(self.members, self.theta, self.e, strict=True):
+            m.fis.params[m._theta_index] = theta
+            m.e[:] = e

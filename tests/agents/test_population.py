@@ -13,6 +13,7 @@ from fuzzyrl.agents.fql import FQL, FQLConfig, FQLPopulation
 from fuzzyrl.agents.garic import GARIC, GARICConfig, detune
 from fuzzyrl.agents.garic_population import GARICPopulation
 from fuzzyrl.agents.population import MemberDraws
+from fuzzyrl.agents.prl import PerceptionQ, PerceptionQPopulation, PRLConfig
 from fuzzyrl.train.loop import run
 
 SEEDS = [3, 8, 21]
@@ -163,3 +164,49 @@ def test_member_draws_give_each_member_its_own_stream():
     np.testing.assert_array_equal(k, want_k)
     with pytest.raises(ValueError, match="rows"):
         draws.random(4)
+
+
+@pytest.mark.parametrize(
+    "config",
+    [
+        PRLConfig(epsilon=0.2, trace_decay=0.5),
+        PRLConfig(exploration="boltzmann", temperature=0.5, trace_decay=0.9, gamma=0.8),
+    ],
+    ids=["epsilon", "boltzmann"],
+)
+def test_perception_q_population_members_equal_the_single_learners(config):
+    rb = load_rulebase(rulebase_path("tileworld_perception"))
+    seeds, n, T = (4, 9, 30), 8, 60
+    pop = PerceptionQPopulation(rb, config, [np.random.default_rng(s) for s in seeds])
+    singles = [PerceptionQ(rb, config, np.random.default_rng(s)) for s in seeds]
+    world = np.random.default_rng(0)  # the candidates' percepts and the rewards
+    X = world.uniform(0.0, 1.0, (len(seeds), n, 2))
+    pop.start_episode()
+    for q in singles:
+        q.start_episode()
+    for t in range(T):
+        explore = t % 10 != 9
+        k, F = pop.choose(X, explore=explore)
+        X_next = world.uniform(0.0, 1.0, X.shape)
+        rewards = X[np.arange(len(seeds)), k, 0] - 0.5  # rewarded for a high demand potential
+        terminal = np.full(len(seeds), t % 20 == 19)
+        delta = pop.update(F[np.arange(len(seeds)), k], rewards, pop.features(X_next), terminal)
+        for i, q in enumerate(singles):
+            k_i, F_i = q.choose(X[i], explore=explore)
+            assert k_i == k[i]
+            np.testing.assert_allclose(F_i, F[i], rtol=TOL, atol=TOL)
+            nxt = None if terminal[i] else q.features(X_next[i])
+            assert q.update(F_i[k_i], rewards[i], nxt) == pytest.approx(delta[i], abs=TOL)
+        if terminal[0]:
+            pop.start_episode(np.arange(len(seeds)))
+            for q in singles:
+                q.start_episode()
+        X = X_next
+    pop.sync()
+    for member, single, theta in zip(pop.members, singles, pop.theta, strict=True):
+        np.testing.assert_allclose(member.theta, single.theta, rtol=TOL, atol=TOL)
+        np.testing.assert_allclose(theta, single.theta, rtol=TOL, atol=TOL)
+        np.testing.assert_allclose(member.e, single.e, rtol=TOL, atol=TOL)
+        assert member.rng.bit_generator.state == single.rng.bit_generator.state
+    assert not np.allclose(pop.theta, 0.0)  # learned
+    assert not np.allclose(pop.theta[0], pop.theta[1])  # independently
