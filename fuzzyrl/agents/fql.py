@@ -57,7 +57,7 @@ from gymnasium import spaces
 
 from fuzzyrl.agents.base import Agent, AgentConfig
 from fuzzyrl.agents.exploration import ExplorationConfig
-from fuzzyrl.agents.population import Population, select
+from fuzzyrl.agents.population import Population, Transition, select
 from fuzzyrl.fuzzy.model import Consequent, RuleBase
 from fuzzyrl.fuzzy.terms import FAMILIES
 
@@ -291,23 +291,16 @@ class FQLPopulation(Population[FQL]):
         a[counts == 0] = m._default
         return np.minimum(np.maximum(a[:, None], space.low), space.high).astype(space.dtype)
 
-    def _observe(
-        self,
-        X: Array,
-        rewards: Array,
-        X_next: Array,
-        terminated: Array,
-        failure: Array,
-    ) -> None:
+    def _observe(self, t: Transition) -> None:
         owner, rule, phi, k, q_sa, fired = self._step
         cfg = self.config
-        self.w = self.fis.strengths(X_next)
+        self.w = self.fis.strengths(t.X_next)
         owner_n, rule_n, phi_n, _ = self._firing(self.w)
         v_next = np.bincount(
-            owner_n, weights=phi_n * self.q[owner_n, rule_n].max(axis=1), minlength=len(X)
+            owner_n, weights=phi_n * self.q[owner_n, rule_n].max(axis=1), minlength=len(t.X)
         )
-        v_next[terminated] = 0.0
-        delta = rewards + cfg.gamma * v_next - q_sa
+        v_next[t.terminated] = 0.0
+        delta = t.rewards + cfg.gamma * v_next - q_sa
         self.e[fired] *= cfg.gamma * cfg.trace_decay
         self.e[owner, rule, k] += phi
         self.q[fired] += (cfg.learning_rate * delta[fired])[:, None, None] * self.e[fired]

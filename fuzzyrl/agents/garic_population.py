@@ -22,7 +22,7 @@ import numpy as np
 
 from fuzzyrl.agents.base import Agent
 from fuzzyrl.agents.garic import _CENTRE_SPREAD, GARIC, _TriangleLMOMKernel
-from fuzzyrl.agents.population import MemberDraws, Population
+from fuzzyrl.agents.population import MemberDraws, Population, Transition
 
 Array = np.ndarray
 
@@ -104,20 +104,13 @@ class GARICPopulation(Population[GARIC]):
         self._t = (U, Y, V, F_applied, dF, sigma)
         return np.minimum(np.maximum(F_applied[:, None], self._lo), self._hi).astype(self._dtype)
 
-    def _observe(
-        self,
-        X: Array,
-        rewards: Array,
-        X_next: Array,
-        terminated: Array,
-        failure: Array,
-    ) -> None:
+    def _observe(self, t: Transition) -> None:
         cfg = self.config
         U, Y, V, F, dF, sigma = self._t
-        r = np.where(failure, -1.0, 0.0)
+        r = np.where(t.failure, -1.0, 0.0)
         if cfg.use_aen:
-            V1 = self._hidden_value(self._aen_input(X_next))[1]
-            r_hat = np.where(terminated, r - V, r + cfg.gamma * V1 - V)
+            V1 = self._hidden_value(self._aen_input(t.X_next))[1]
+            r_hat = np.where(t.terminated, r - V, r + cfg.gamma * V1 - V)
             es = [U, Y, (Y * (1.0 - Y) * np.sign(self.aen_c))[:, :, None] * U[:, None, :]]
             if cfg.aen_trace > 0.0:
                 for trace, e in zip(self.aen_traces, es, strict=True):

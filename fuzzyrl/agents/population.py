@@ -29,6 +29,7 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any, ClassVar, Generic, TypeVar
 
 import numpy as np
@@ -42,7 +43,19 @@ from fuzzyrl.train.loop import EpisodeRecord, episode_seed
 Array = np.ndarray
 M = TypeVar("M", bound=Agent)
 
-__all__ = ["MemberDraws", "Population", "select"]
+__all__ = ["MemberDraws", "Population", "Transition", "select"]
+
+
+@dataclass(frozen=True)
+class Transition:
+    """One step of every member: states ``X[B, n_inputs]``, rewards, next states, and where the
+    episode terminated and where that was a failure (``[B]`` bool)."""
+
+    X: Array
+    rewards: Array
+    X_next: Array
+    terminated: Array
+    failure: Array
 
 
 class MemberDraws:
@@ -191,15 +204,8 @@ class Population(ABC, Generic[M]):
         """Every member's action (with exploration) in its state ``X[B, n_inputs]``, a row each."""
 
     @abstractmethod
-    def _observe(
-        self,
-        X: Array,
-        rewards: Array,
-        X_next: Array,
-        terminated: Array,
-        failure: Array,
-    ) -> None:
-        """Every member learns from its transition (``terminated``, ``failure``: ``[B]`` bool)."""
+    def _observe(self, t: Transition) -> None:
+        """Every member learns from its transition."""
 
     def _end(self, rows: Array) -> None:  # noqa: B027 - optional hook
         """The episodes of the members ``rows`` ended."""
@@ -239,7 +245,7 @@ class Population(ABC, Generic[M]):
             ret += rewards
             length += 1
             X_next = self.inputs(obs)
-            self._observe(X, rewards, X_next, terminated, failure)
+            self._observe(Transition(X, rewards, X_next, terminated, failure))
             last = step == total_steps - 1
             done = terminated | truncated
             budget = ~done if last else np.zeros(B, dtype=bool)
