@@ -87,7 +87,10 @@ def test_fql_population_members_equal_the_single_agents(case):
 
 
 GARIC_CASES = {
-    "paper": GARICConfig(observation=CARTPOLE_OBS),
+    "paper": GARICConfig(
+        observation=CARTPOLE_OBS, dv_dF="sign", trace=0.0, aen_inputs="state", sam_sigma="r_hat"
+    ),
+    "defaults": GARICConfig(observation=CARTPOLE_OBS),
     "traces-correlated-sam-strength-critic": GARICConfig(
         observation=CARTPOLE_OBS,
         trace=0.8,
