@@ -78,8 +78,12 @@ class GARICPopulation(Population[GARIC]):
         if kind == "state":
             f = (X - m._mid) / m._half
         else:
-            ev = self.fis.evaluate(X, params=self.P)
-            f = ev.strengths if kind == "strengths" else ev.memberships
+            if self._kernel is not None:
+                mu, w = self._kernel.features(self.P, X)
+            else:
+                ev = self.fis.evaluate(X, params=self.P)
+                mu, w = ev.memberships, ev.strengths
+            f = w if kind == "strengths" else mu
         return np.concatenate([f, np.ones((len(X), 1))], axis=1)
 
     def _hidden_value(self, U: Array) -> tuple[Array, Array]:
@@ -177,15 +181,15 @@ class _PopulationKernel:
         self.k1 = single
         self.n_t = single.a.size
 
-    def __call__(self, P: Array, X: Array) -> tuple[Array, Array]:
+    def _forward(self, P: Array, X: Array) -> tuple[Array, ...]:
+        """(a, b, x − a, c − x, 1/(b−a), 1/(c−b), μ ⊕ sentinel, G, e, Σe, w_raw, w)."""
         k1 = self.k1
-        B = len(P)
-        T = P[:, k1.in_slice].reshape(B, -1, 3)
+        T = P[:, k1.in_slice].reshape(len(P), -1, 3)
         a, b, c = T[..., 0], T[..., 1], T[..., 2]
         x = np.minimum(np.maximum(X[:, k1.vars], k1.lo), k1.hi)
         xa, cx = x - a, c - x
         il, ir = 1.0 / (b - a), 1.0 / (c - b)
-        me = np.full((B, self.n_t + 1), 1000.0)
+        me = np.full((len(P), self.n_t + 1), 1000.0)
         np.maximum(np.minimum(xa * il, cx * ir), 0.0, out=me[:, :-1])
         G = me[:, k1.ant_idx]  # [B, R, S]
         if k1.softmin:
@@ -193,8 +197,20 @@ class _PopulationKernel:
             se = e.sum(axis=2)
             w_raw = (G * e).sum(axis=2) / se
         else:
+            e = se = None
             w_raw = G.min(axis=2)
         w = w_raw if k1.weights is None else w_raw * k1.weights
+        return a, b, xa, cx, il, ir, me, G, e, se, w_raw, w
+
+    def features(self, P: Array, X: Array) -> tuple[Array, Array]:
+        """Memberships [B, n_terms] and rule strengths [B, n_rules] of the members' states."""
+        *_, me, _, _, _, _, w = self._forward(P, X)
+        return me[:, :-1], w
+
+    def __call__(self, P: Array, X: Array) -> tuple[Array, Array]:
+        k1 = self.k1
+        B = len(P)
+        a, b, xa, cx, il, ir, _, G, e, se, w_raw, w = self._forward(P, X)
         MH = P[:, k1.out_slice].reshape(B, -1, 3)[:, k1.cterm] @ k1._mid_half  # [B, R, 2]
         half = MH[..., 1]
         z = MH[..., 0] + w * half
