@@ -2,8 +2,9 @@
 
     python benchmarks/bench_population.py --out DIR [--agents 64] [--steps 300]
 
-For FQL (``fql_cartpole`` on Gymnasium's ``CartPole-v1``) and GARIC (the detuned 13-rule base on
-``fuzzyrl/CartPoleContinuous-v0``): ``--agents`` single agents (seeds 0, 1, ...) trained one
+For FQL (``fql_cartpole`` on Gymnasium's ``CartPole-v1``; ε-greedy, and Boltzmann as
+``fql-boltzmann``) and GARIC (the detuned 13-rule base on ``fuzzyrl/CartPoleContinuous-v0``,
+default config): ``--agents`` single agents (seeds 0, 1, ...) trained one
 after the other by :func:`fuzzyrl.train.loop.run`, each on its own env for ``--steps`` steps,
 against the population of the same seeds (:mod:`fuzzyrl.agents.population`) for the same steps,
 
@@ -14,8 +15,9 @@ against the population of the same seeds (:mod:`fuzzyrl.agents.population`) for 
   seed (:func:`seeded_resets`; a stand-in for that env feature, not part of the library).
 
 Both populations are checked against the sequential runs (records, learned arrays and RNG
-states; 1e-9): ``identical`` in the results. Times are CPU (process) time — the machine is
-shared; wall-clock is reported too. ``DIR/results.json``::
+states; 1e-9): ``identical`` in the results. PRL's learner is a component without an env
+(:func:`bench_prl`: a synthetic stream of candidates; its "vector" is the population). Times
+are CPU (process) time — the machine is shared; wall-clock is reported too. ``DIR/results.json``::
 
     {"speedup": {"fql": ..., "garic": ...},             # vector population vs sequential runs
      "agent_steps_per_s": {"fql": ..., "garic": ...},   # of the vector population
@@ -45,6 +47,7 @@ from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents.fql import FQL, FQLConfig, FQLPopulation
 from fuzzyrl.agents.garic import GARIC, GARICConfig, detune
 from fuzzyrl.agents.garic_population import GARICPopulation
+from fuzzyrl.agents.prl import PerceptionQ, PerceptionQPopulation, PRLConfig
 from fuzzyrl.train.loop import run
 
 TOL = 1e-9
@@ -92,6 +95,21 @@ LEARNERS: dict[str, tuple[type, type, str, type, Callable[[], Any], Any]] = {
         CartPoleVectorEnv,
         lambda: load_rulebase(rulebase_path("fql_cartpole")),
         FQLConfig(gamma=0.99, learning_rate=0.05, trace_decay=0.9, epsilon=0.1, q_init=100.0),
+    ),
+    "fql-boltzmann": (
+        FQL,
+        FQLPopulation,
+        "CartPole-v1",
+        CartPoleVectorEnv,
+        lambda: load_rulebase(rulebase_path("fql_cartpole")),
+        FQLConfig(
+            gamma=0.99,
+            learning_rate=0.05,
+            trace_decay=0.9,
+            exploration="boltzmann",
+            temperature=1.0,
+            q_init=100.0,
+        ),
     ),
     "garic": (
         GARIC,
@@ -179,16 +197,77 @@ def bench(name: str, n_agents: int, steps: int) -> dict[str, Any]:
     return out
 
 
+def bench_prl(n_agents: int, steps: int, candidates: int = 8) -> dict[str, Any]:
+    """PRL's learner on a stream of ``candidates`` random percepts a step (no env: a component).
+
+    Each of ``n_agents`` :class:`PerceptionQ` (tileworld perception rulebase, seeds 0, 1, ...)
+    scores its candidates, picks one (ε-greedy), is rewarded by the pick's first percept and
+    takes its TD(λ) step; sequentially, then as one :class:`PerceptionQPopulation`.
+    """
+    rb = load_rulebase(rulebase_path("tileworld_perception"))
+    config = PRLConfig(epsilon=0.1, trace_decay=0.5)
+    world = np.random.default_rng(0).uniform(0.0, 1.0, (steps + 1, n_agents, candidates, 2))
+    rows = np.arange(n_agents)
+
+    def sequential() -> list[PerceptionQ]:
+        learners = [PerceptionQ(rb, config, np.random.default_rng(s)) for s in rows]
+        for i, q in enumerate(learners):
+            for t in range(steps):
+                k, F = q.choose(world[t, i])
+                q.update(F[k], world[t, i, k, 0] - 0.5, q.features(world[t + 1, i]))
+        return learners
+
+    def population() -> PerceptionQPopulation:
+        pop = PerceptionQPopulation(rb, config, [np.random.default_rng(s) for s in rows])
+        never = np.zeros(n_agents, dtype=bool)
+        for t in range(steps):
+            k, F = pop.choose(world[t])
+            pop.update(F[rows, k], world[t, rows, k, 0] - 0.5, pop.features(world[t + 1]), never)
+        return pop
+
+    singles, cpu_seq, wall_seq = _timed(sequential)
+    pop, cpu, wall = _timed(population)
+    pop.sync()
+    identical = all(
+        np.allclose(m.theta, q.theta, rtol=TOL, atol=TOL)
+        and m.rng.bit_generator.state == q.rng.bit_generator.state
+        for m, q in zip(pop.members, singles, strict=True)
+    )
+    return {
+        "env": f"synthetic: {candidates} candidates a step",
+        "agents": n_agents,
+        "steps": steps,
+        "sequential": {
+            "cpu_s": cpu_seq,
+            "wall_s": wall_seq,
+            "agent_steps_per_s": n_agents * steps / cpu_seq,
+        },
+        "vector": {
+            "cpu_s": cpu,
+            "wall_s": wall,
+            "speedup": cpu_seq / cpu,
+            "speedup_wall": wall_seq / wall,
+            "agent_steps_per_s": n_agents * steps / cpu,
+            "identical": identical,
+        },
+    }
+
+
 def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, required=True)
     parser.add_argument("--agents", type=int, default=64)
     parser.add_argument("--steps", type=int, default=300)
-    parser.add_argument("--learners", nargs="+", default=list(LEARNERS), choices=list(LEARNERS))
+    names = [*LEARNERS, "prl"]
+    parser.add_argument("--learners", nargs="+", default=names, choices=names)
     args = parser.parse_args(argv)
     learners = {}
     for name in args.learners:
-        learners[name] = r = bench(name, args.agents, args.steps)
+        if name == "prl":
+            r = bench_prl(args.agents, args.steps)
+        else:
+            r = bench(name, args.agents, args.steps)
+        learners[name] = r
         print(
             f"{name}: sequential {r['sequential']['agent_steps_per_s']:.0f} agent-steps/s; "
             + "; ".join(
@@ -196,6 +275,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
                 f"{r[m]['speedup']:.1f}x (wall {r[m]['speedup_wall']:.1f}x), "
                 f"identical {r[m]['identical']}"
                 for m in ("list", "vector")
+                if m in r
             ),
             flush=True,
         )
