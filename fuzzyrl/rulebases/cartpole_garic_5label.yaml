@@ -19,14 +19,14 @@ inputs:
       NE1: triangle -0.42 -0.21 0    # negative
       ZE1: triangle -0.1 0 0.1        # zero
       PO1: triangle 0 0.21 0.42      # positive
-      VS1: triangle -0.02 0 0.02      # very small (about ±1°)
+      VS1: triangle -0.05 0 0.05      # very small (about ±3°)
   theta_dot:
     range: [-2, 2]              # rad/s (ours: the pole rarely turns faster while balanced)
     terms:
       NE2: triangle -4 -2 0
       ZE2: triangle -0.5 0 0.5
       PO2: triangle 0 2 4
-      VS2: triangle -0.1 0 0.1
+      VS2: triangle -0.3 0 0.3
   x:
     range: [-2.4, 2.4]          # m; the episode fails beyond ±2.4 m
     terms:
