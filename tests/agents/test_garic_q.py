@@ -203,3 +203,16 @@ def test_the_temperature_schedule():
         agent.num_timesteps = t
         temps.append(agent.temperature())
     assert temps == [0.5, 0.25, 0.125, 0.1]
+
+
+@pytest.mark.parametrize("name", ["cartpole_garic_angle9", "cartpole_garic_5label"])
+def test_the_society_variants_use_the_shipped_bases_labels(name):
+    base, rb = shipped("cartpole_garic"), shipped(name)
+    for var in (*rb.inputs, *rb.outputs):
+        for term in var.terms:
+            assert base.variable(var.name).term(term.name).params == term.params
+    if name.endswith("angle9"):  # the 9 angle rules of the base, nothing else
+        assert len(rb.rules) == 9 and set(rb.rules) < set(base.rules)
+    else:  # the base's 13 rules, consequents on 5 labels
+        assert [r.antecedents for r in rb.rules] == [r.antecedents for r in base.rules]
+        assert len(rb.outputs[0].terms) == 5
