@@ -11,9 +11,21 @@ env: fuzzyrl/CartPoleContinuous-v0
 env_kwargs: {max_episode_steps: 100000}
 agent: garic
 rulebase: ../rulebases/cartpole_garic.yaml
-detune: {low: 0.02, high: 0.1, jitter: 0.3}     # consequents shrunk: every seed fails < 100 steps
-config:
+# the consequents of the pole-balancing rules shrunk to 0-5 % (the cart-centring labels PS, NS,
+# PVS, NVS keep theirs): every seed's base fails within 100 steps (tests/agents/test_garic.py)
+detune: {low: 0.0, high: 0.05, jitter: 0.3, terms: [PL, PM, ZE, NM, NL]}
+config:                                         # GARICConfig; every value ours (see its docstring)
   observation: [x, x_dot, theta, theta_dot]     # the env's observation order
+  aen_inputs: memberships   # the critic sees the ASN's label memberships (the paper: the state)
+  dv_dF: none               # r̂ s estimates dv/dF (the paper also multiplies by sgn of a ratio)
+  trace: 0.5                # eligibility trace of the ASN update (the paper: none)
+  sam_sigma: value          # SAM sigma = 2.5 N x clip(-v, 0, 1) (the paper: exp(-r̂))
+  sigma_scale: 2.5
+  eta: 0.5                  # consequent rate, in range-normalised units
+  eta_antecedent: 0.01      # antecedent rate, in range-normalised units
+  gamma: 0.98
+  beta: 0.1
+  beta_h: 0.06
 seeds: 3
 max_trials: 50
 stop: {key: truncated, threshold: 1}            # a trial that reached the horizon

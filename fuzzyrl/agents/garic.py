@@ -98,31 +98,37 @@ _CENTRE_SPREAD = np.array([[2.0, 1.0, 1.0], [1.0, 1.0, 1.0], [1.0, 1.0, 2.0]])
 
 @dataclasses.dataclass
 class GARICConfig(AgentConfig):
-    """GARIC's hyper-parameters (all [ours] unless marked: the sources publish none of them)."""
+    """GARIC's hyper-parameters.
 
-    gamma: float = 0.9  #: discount of the internal reinforcement [ours, Anderson 1989's value]
-    beta: float = 0.2  #: AEN output-layer rate [ours]
-    beta_h: float = 0.05  #: AEN hidden-layer rate [ours]
+    The sources publish none of the numbers: every default is [ours], chosen on the cart-pole
+    (the defaults are the configuration of ``examples/garic_cartpole.yaml``). The paper's
+    literal ASN rule is ``dv_dF="sign", trace=0.0, aen_inputs="state", sam_sigma="r_hat"``.
+    """
+
+    gamma: float = 0.98  #: discount of the internal reinforcement [ours]
+    beta: float = 0.1  #: AEN output-layer rate [ours]
+    beta_h: float = 0.06  #: AEN hidden-layer rate [ours]
     hidden: int = 5  #: AEN hidden units [ours, Anderson 1989's value]
     init_scale: float = 0.1  #: AEN initial weights uniform on ±init_scale [ours]
-    eta: float = 1.0  #: ASN rate of the consequent labels [ours]
-    eta_antecedent: float = 0.01  #: ASN rate of the antecedent labels [ours]
+    eta: float = 0.5  #: ASN rate of the consequent labels (normalised units) [ours]
+    eta_antecedent: float = 0.01  #: ASN rate of the antecedent labels (normalised units) [ours]
     #: correlation ρ of successive SAM perturbations, s_t = ρ s_{t−1} + √(1−ρ²) ε_t (0: the
     #: paper's independent draws) [ours]
     sam_correlation: float = 0.0
-    sigma_scale: float = 1.0  #: SAM σ = sigma_scale · exp(−r̂), newtons [scale: ours]
+    sigma_scale: float = 2.5  #: SAM σ scale, newtons [ours]
     #: "r_hat": σ = sigma_scale · exp(−r̂[t−1]) (the paper's); "value": σ = sigma_scale ·
     #: clip(−v[t,t], 0, 1), decreasing in the AEN's prediction (Gullapalli's SRV) [ours]
-    sam_sigma: str = "r_hat"
-    dv_dF: str = "sign"  #: "sign" of the estimated ∂v/∂F (spec's rule) or "none" (ablation)
+    sam_sigma: str = "value"
+    #: "sign": the paper's sgn of the estimated ∂v/∂F; "none": drop it (r̂ s estimates ∂v/∂F)
+    dv_dF: str = "none"
     #: decay λ of an eligibility trace of the ASN update (0: the paper's rule) [ours]
-    trace: float = 0.0
+    trace: float = 0.5
     #: decay λ of eligibility traces of the AEN updates (TD(λ); 0: the paper's TD(0)) [ours]
     aen_trace: float = 0.0
     use_aen: bool = True  #: False: r̂ = r, no critic (ablation)
-    #: AEN inputs: "state" (the rulebase's inputs scaled to [-1, 1]), "memberships" (the ASN's
-    #: layer-2 label memberships) or "strengths" (its rule strengths) [ours]
-    aen_inputs: str = "state"
+    #: AEN inputs: "state" (the rulebase's inputs scaled to [-1, 1], the paper's),
+    #: "memberships" (the ASN's layer-2 label memberships) or "strengths" (its rule strengths)
+    aen_inputs: str = "memberships"
     learn_consequents: bool = True
     learn_antecedents: bool = True
     min_spread: float = 0.001  #: smallest label spread, × the variable's range width [ours]
@@ -530,14 +536,16 @@ def detune(
     low: float = 0.02,
     high: float = 0.1,
     jitter: float = 0.3,
+    terms: Sequence[str] | None = None,
 ) -> RuleBase:
     """A copy whose consequent labels are shrunk by factors drawn from the seed [ours].
 
-    All output terms' parameters are multiplied by one common factor ``u ~ U(low, high)``
-    times a factor of their own ``1 + jitter · U(−1, 1)``, so the controller keeps the shape of
-    its rules but pushes too weakly (and unevenly) to hold the pole: with the defaults every
-    seed's base fails within 100 steps on the cart-pole (a test checks seeds 0–9). The draws come
-    from ``numpy.random.default_rng([seed, 0xDE7])``: the same seed gives the same base.
+    The output terms named in ``terms`` (all by default) have their parameters multiplied by
+    one common factor ``u ~ U(low, high)`` times a factor of their own
+    ``1 + jitter · U(−1, 1)``, so the controller keeps the shape of its rules but pushes too
+    weakly (and unevenly) to hold the pole. The draws come from
+    ``numpy.random.default_rng([seed, 0xDE7])`` (one a term, named or not): the same seed
+    gives the same base.
     """
     rng = np.random.default_rng([int(seed), 0xDE7])
     common = float(rng.uniform(low, high))
@@ -545,7 +553,8 @@ def detune(
     for var in rulebase.outputs:
         for term in var.terms:
             factor = common * (1.0 + jitter * float(rng.uniform(-1.0, 1.0)))
-            changes[(var.name, term.name)] = tuple(factor * v for v in term.params)
+            if terms is None or term.name in terms:
+                changes[(var.name, term.name)] = tuple(factor * v for v in term.params)
     return rulebase.with_term_params(changes)
 
 

@@ -89,7 +89,7 @@ class Experiment:
     rulebase: Path
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     operators: dict[str, Any] = field(default_factory=dict)
-    detune: dict[str, float] | None = None
+    detune: dict[str, Any] | None = None
     config: dict[str, Any] = field(default_factory=dict)
     seeds: list[int] = field(default_factory=lambda: [0])
     total_steps: int | None = None
@@ -334,11 +334,16 @@ def _read_options(chk: _Checker, doc: Any, exp: Experiment) -> None:
     if "operators" in doc and chk.keys(("operators",), doc["operators"], fields, "operators"):
         exp.operators = dict(doc["operators"])
     if "detune" in doc and chk.keys(
-        ("detune",), doc["detune"], ("low", "high", "jitter"), "detune"
+        ("detune",), doc["detune"], ("low", "high", "jitter", "terms"), "detune"
     ):
-        values = {}
+        values: dict[str, Any] = {}
         for key, value in doc["detune"].items():
-            if isinstance(value, bool) or not isinstance(value, int | float):
+            if key == "terms":
+                if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+                    chk.fail(("detune", key), "detune 'terms' must be a list of output terms")
+                else:
+                    values[key] = list(value)
+            elif isinstance(value, bool) or not isinstance(value, int | float):
                 chk.fail(
                     ("detune", key), f"detune '{key}' must be a number, got {_type_name(value)}"
                 )

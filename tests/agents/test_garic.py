@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 from types import SimpleNamespace
 
 import gymnasium as gym
@@ -13,9 +14,11 @@ import envs  # noqa: F401 - registers the fuzzyrl/* ids
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents import GARIC, GARICConfig
 from fuzzyrl.agents.garic import _CENTRE_SPREAD, _TriangleLMOMKernel, detune, trials_to_success
+from fuzzyrl.train.experiment import load_experiment, make_agent
 from fuzzyrl.train.loop import episode_seed
 
 OBS = ("x", "x_dot", "theta", "theta_dot")
+EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "garic_cartpole.yaml"
 
 
 @pytest.fixture(scope="module")
@@ -107,7 +110,9 @@ def test_an_asn_step_is_taken_in_centre_and_spreads_and_keeps_labels_valid(base)
 
 
 def test_internal_reinforcement_and_aen_updates_are_the_papers(base) -> None:
-    agent = _agent(base, beta=0.2, beta_h=0.05, gamma=0.9, eta=0.0, eta_antecedent=0.0)
+    agent = _agent(
+        base, beta=0.2, beta_h=0.05, gamma=0.9, eta=0.0, eta_antecedent=0.0, sam_sigma="r_hat"
+    )
     obs = np.array([0.1, 0.2, 0.05, -0.1], np.float32)
     nxt = np.array([0.11, 0.25, 0.04, -0.2], np.float32)
 
@@ -154,9 +159,15 @@ def test_without_the_aen_the_internal_reinforcement_is_the_failure_signal(base) 
 def test_the_shipped_base_balances_and_every_detuned_base_fails_within_100_steps(base) -> None:
     agent = _agent(base)
     assert _balance(agent, 5_000, seed=episode_seed(0, 0)) == 5_000
+    exp = load_experiment(EXAMPLE)
     for seed in range(10):
-        detuned = _agent(detune(base, seed), seed=seed)
+        detuned = make_agent(exp, seed, _env())  # the example's detuned start
         assert _balance(detuned, 1_000, seed=episode_seed(seed, 0)) < 100, seed
+        assert detuned.rulebase() != base
+        for term in ("PS", "PVS"):  # labels outside detune's terms keep their parameters
+            assert detuned.rulebase().variable("force").term(term) == base.variable("force").term(
+                term
+            )
     assert detune(base, 3) == detune(base, 3) and detune(base, 3) != detune(base, 4)
 
 
