@@ -14,7 +14,7 @@ import envs  # noqa: F401 - registers the fuzzyrl/* ids
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents import GARIC, GARICConfig
 from fuzzyrl.agents.garic import _CENTRE_SPREAD, _TriangleLMOMKernel, detune, trials_to_success
-from fuzzyrl.train.experiment import load_experiment, make_agent
+from fuzzyrl.train.experiment import load_experiment, make_agent, run_seed
 from fuzzyrl.train.loop import episode_seed
 
 OBS = ("x", "x_dot", "theta", "theta_dot")
@@ -187,3 +187,19 @@ def test_config_is_checked(base) -> None:
     config = GARICConfig(observation=("x", "x_dot", "theta"))
     with pytest.raises(ValueError, match="theta_dot not among the observation"):
         GARIC(base, env.observation_space, env.action_space, config=config)
+
+
+def test_garic_learns_to_balance_from_the_detuned_base(tmp_path: Path) -> None:
+    """The cheap version of the protocol (the full one: examples/garic_cartpole.py).
+
+    The example's experiment, horizon 1 000 steps instead of 100 000, two seeds: each starts from
+    a base that fails within 100 steps and balances a trial to the horizon within 50 trials.
+    """
+    exp = load_experiment(
+        EXAMPLE, overrides={"env_kwargs.max_episode_steps": 1_000, "checkpoint_every": None}
+    )
+    for seed in (2, 3):
+        result = run_seed(exp, seed, tmp_path / f"seed_{seed}", progress_bar=False)
+        assert result.records[0].length < 100 and result.records[0].failure
+        assert result.trials_to_success is not None and result.trials_to_success < 50, seed
+        assert result.records[-1].length == 1_000 and not result.records[-1].failure
