@@ -80,12 +80,13 @@ class MemberDraws:
         self.counts = counts.tolist() if isinstance(counts, np.ndarray) else list(counts)
 
     def _draw(self, method: str, size: Any, *args: Any) -> Array:
-        shape = tuple(np.atleast_1d(size))
+        shape = [int(n) for n in np.atleast_1d(size)]
         if shape[0] != sum(self.counts):
             raise ValueError(f"{shape[0]} rows requested, the members have {sum(self.counts)}")
+        rest = shape[1:]  # an int size where it will do: numpy parses it faster than a tuple
+        sizes = [(n, *rest) for n in self.counts] if rest else self.counts
         parts = [
-            getattr(rng, method)(*args, size=(n, *shape[1:]))
-            for rng, n in zip(self.rngs, self.counts, strict=True)
+            getattr(rng, method)(*args, size=n) for rng, n in zip(self.rngs, sizes, strict=True)
         ]
         return np.concatenate(parts)
 
