@@ -301,9 +301,10 @@ class FQLPopulation(Population[FQL]):
         )
         v_next[t.terminated] = 0.0
         delta = t.rewards + cfg.gamma * v_next - q_sa
-        self.e[fired] *= cfg.gamma * cfg.trace_decay
+        rows = slice(None) if fired.all() else fired  # a member on which no rule fired: no step
+        self.e[rows] *= cfg.gamma * cfg.trace_decay
         self.e[owner, rule, k] += phi
-        self.q[fired] += (cfg.learning_rate * delta[fired])[:, None, None] * self.e[fired]
+        self.q[rows] += (cfg.learning_rate * delta[rows])[:, None, None] * self.e[rows]
 
     def _end(self, rows: Array) -> None:
         for i in rows:
