@@ -287,8 +287,8 @@ class FQLPopulation(Population[FQL]):
             for i in np.flatnonzero(counts == 0):
                 actions[i] = space.start + self.rngs[i].integers(space.n)
             return actions
-        a = np.bincount(owner, weights=phi * self.candidates[k], minlength=B)
-        a[counts == 0] = m._default
+        a = np.bincount(owner, weights=phi * self.candidates[k], minlength=B).astype(float)
+        a[counts == 0] = m._default  # (bincount of no rows is an integer array)
         return np.minimum(np.maximum(a[:, None], space.low), space.high).astype(space.dtype)
 
     def _observe(self, t: Transition) -> None:

@@ -229,3 +229,72 @@ def test_garic_population_other_conjunctions(conjunction):
     for i, (single, single_records) in enumerate(_singles(GARIC, rb, CARTPOLE, config, 200)):
         _assert_same_run(records[i], pop.members[i], single, single_records, ("aen_b",))
         np.testing.assert_allclose(pop.members[i].fis.params, single.fis.params, atol=TOL)
+
+
+class _Walk(gym.Env):
+    """x in [0, 1] pushed by the action (Discrete(2): ∓0.1; Box: 0.1 a) plus noise; ends outside."""
+
+    def __init__(self, discrete: bool):
+        self.discrete = discrete
+        self.observation_space = gym.spaces.Box(0.0, 1.0, (1,), np.float64)
+        if discrete:
+            self.action_space = gym.spaces.Discrete(2)
+        else:
+            self.action_space = gym.spaces.Box(-1.0, 1.0, (1,), np.float32)
+
+    def reset(self, *, seed=None, options=None):
+        super().reset(seed=seed)
+        self.x, self.t = self.np_random.uniform(0.2, 0.8), 0
+        return np.array([self.x]), {}
+
+    def step(self, action):
+        push = (2 * int(action) - 1) if self.discrete else float(np.asarray(action)[0])
+        self.x += 0.1 * push + self.np_random.normal(0.0, 0.05)
+        self.t += 1
+        out = not 0.0 <= self.x <= 1.0
+        return np.array([min(max(self.x, 0.0), 1.0)]), -float(out), out, self.t >= 30, {}
+
+
+#: two rules that leave a gap (0.4, 0.6) where no rule fires
+GAP = """
+name: gap
+inputs:
+  x:
+    range: [0, 1]
+    terms: {LO: triangle 0 0 0.4, HI: triangle 0.6 1 1}
+outputs:
+  u:
+    range: [-1, 1]
+    default: 0.25
+    terms: {neg: singleton -1, pos: singleton 1}
+operators: {conjunction: product, defuzzifier: wavg}
+rules:
+  - if x is LO then u is pos
+  - if x is HI then u is neg
+"""
+
+
+@pytest.mark.parametrize("discrete", [True, False], ids=["discrete", "box"])
+def test_fql_population_where_no_rule_fires(discrete):
+    rb = load_rulebase("gap.yaml", text=GAP)
+    config = FQLConfig(epsilon=0.2)
+    env = _Walk(discrete)
+    pop = FQLPopulation(rb, env.observation_space, env.action_space, seeds=SEEDS, config=config)
+    records = pop.learn([_Walk(discrete) for _ in SEEDS], total_steps=STEPS)
+    unfired = 0
+    for i, seed in enumerate(SEEDS):
+        single = _CountingFQL(rb, env.observation_space, env.action_space, seed=seed, config=config)
+        single_records = run(single, _Walk(discrete), total_steps=STEPS, progress_bar=False)
+        _assert_same_run(records[i], pop.members[i], single, single_records, ("q", "e"))
+        unfired += single.unfired
+    assert unfired > 10  # the gap was visited: the default (or a random) action was checked
+
+
+class _CountingFQL(FQL):
+    """FQL counting the states it acted in where no rule fired."""
+
+    unfired = 0
+
+    def act(self, obs):
+        self.unfired += not len(self.firing(obs)[0])
+        return super().act(obs)
