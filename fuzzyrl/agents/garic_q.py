@@ -60,7 +60,8 @@ reading below: ours]
     perturbation ``s_k = (F' − F_k)/σ`` (σ the winner's SAM σ of the step; |s_k| clipped at
     ``hypothetical_clip`` [ours: F' may be far from F_k, and an unclipped s_k would take steps
     many times GARIC's]) and the sign of ∂v/∂F from the society's last two steps (shared v and
-    applied F'; 0 on a trial's first step) [ours]. The winner's own step is GARIC's, as in GARIC-Q.
+    applied F'; 0 on a trial's first step) [ours]; none when σ = 0 (GARIC's SAM σ of the AEN
+    value can vanish) [ours]. The winner's own step is GARIC's, as in GARIC-Q.
 
 Speed
     Agents whose rulebases differ only in label parameters (K perturbations of one base) form a
@@ -406,7 +407,7 @@ class MultiGARICQ(GARICQ):
         k = self._step[0]
         winner = self.members[k]
         t = winner._t  # the winner's step: shared v[t,t], applied F', SAM draw
-        sigma = winner._sigma()  # σ of this step's SAM (r̂[t−1] is not yet replaced)
+        sigma = t["sigma"]  # σ of this step's SAM
         recommended = [(j, *m._asn(m.inputs(obs))) for j, m in enumerate(self.members) if j != k]
         winner.observe(obs, action, reward, next_obs, terminated, truncated, info)
         r_hat = winner._r_hat  # the shared critic's r̂ of this transition
@@ -418,7 +419,7 @@ class MultiGARICQ(GARICQ):
             sign = 1.0
         self._prev = (v, F)
         c = self.config.hypothetical_clip
-        if r_hat * sign != 0.0:
+        if r_hat * sign != 0.0 and sigma > 0.0:  # σ = 0: F' = F_winner, no perturbation
             for j, F_j, dF_j in recommended:
                 s_j = min(max((F - F_j) / sigma, -c), c)
                 self.members[j]._update_asn(r_hat * s_j * sign, dF_j)

@@ -126,10 +126,18 @@ class _Winners(Callback):
 
 def test_selection_concentrates_on_the_clearly_better_agent():
     # the tuned 13-rule base among four copies pushing the wrong way (mirrored force labels,
-    # scaled 0.25 … 1); ASNs frozen so that "better" stays true; T decays 0.9995 a step
+    # scaled 0.25 … 1); ASNs frozen so that "better" stays true, the paper's SAM (σ = exp(−r̂)
+    # N); T decays 0.9995 a step
     rb = shipped("cartpole_garic")
     env = cartpole(1000)
-    cfg = GARICQConfig(observation=OBS, eta=0.0, eta_antecedent=0.0, temperature_decay=0.9995)
+    cfg = GARICQConfig(
+        observation=OBS,
+        eta=0.0,
+        eta_antecedent=0.0,
+        sam_sigma="r_hat",
+        sigma_scale=1.0,
+        temperature_decay=0.9995,
+    )
     society = [mirrored(rb, s) for s in (0.25, 0.5, 0.75, 1.0)]
     agent = GARICQ(rb, env.observation_space, env.action_space, 0, cfg, society=society)
     track = _Winners()
