@@ -287,28 +287,39 @@ def _slot_offsets(rule: Rule) -> dict[Slot, int]:
     return offsets
 
 
+#: variable name → its term names, for "inputs" and "outputs" (built once a validation).
+_Names = dict[str, dict[str, tuple[str, ...]]]
+
+
+def _names(rb: RuleBase) -> _Names:
+    return {
+        section: {v.name: v.term_names for v in getattr(rb, section)}
+        for section in ("inputs", "outputs")
+    }
+
+
 def _check_clause(
-    rb: RuleBase, side: str, k: int, var_name: str, term_name: str
+    names: _Names, side: str, k: int, var_name: str, term_name: str
 ) -> Iterator[_RuleFinding]:
     own, other = ("inputs", "outputs") if side == "if" else ("outputs", "inputs")
-    own_vars = {v.name: v for v in getattr(rb, own)}
+    own_vars = names[own]
     if var_name not in own_vars:
-        if var_name in {v.name for v in getattr(rb, other)}:
+        if var_name in names[other]:
             place = "before 'then'" if side == "if" else "after 'then'"
             message = f"'{var_name}' is an {other[:-1]}: only {own} may appear {place}"
         else:
             message = f"unknown {own[:-1]} variable '{var_name}'" + did_you_mean(var_name, own_vars)
         yield message, (side, k, 0), ((own,), (other,))
         return
-    var = own_vars[var_name]
-    if term_name not in var.term_names:
+    term_names = own_vars[var_name]
+    if term_name not in term_names:
         message = f"unknown term '{term_name}' of '{var_name}'" + did_you_mean(
-            term_name, var.term_names
+            term_name, term_names
         )
         yield message, (side, k, 1), ((own, var_name, "terms"),)
 
 
-def _rule_findings(rb: RuleBase, rule: Rule) -> Iterator[_RuleFinding]:
+def _rule_findings(names: _Names, rule: Rule) -> Iterator[_RuleFinding]:
     if not rule.antecedents:
         yield "a rule needs at least one antecedent", None, ()
     if not rule.consequents:
@@ -317,7 +328,7 @@ def _rule_findings(rb: RuleBase, rule: Rule) -> Iterator[_RuleFinding]:
         yield f"connective must be 'and' or 'or', got {rule.connective!r}", None, ()
     seen: set[str] = set()
     for k, ant in enumerate(rule.antecedents):
-        yield from _check_clause(rb, "if", k, ant.variable, ant.term)
+        yield from _check_clause(names, "if", k, ant.variable, ant.term)
         for hedge in ant.hedges:
             if hedge not in HEDGES:
                 yield f"unknown hedge {hedge!r}" + did_you_mean(hedge, HEDGES), None, ()
@@ -330,7 +341,7 @@ def _rule_findings(rb: RuleBase, rule: Rule) -> Iterator[_RuleFinding]:
         seen.add(ant.variable)
     seen.clear()
     for k, cons in enumerate(rule.consequents):
-        yield from _check_clause(rb, "then", k, cons.variable, cons.term)
+        yield from _check_clause(names, "then", k, cons.variable, cons.term)
         if cons.variable in seen:
             yield f"output '{cons.variable}' appears twice in one rule", ("then", k, 0), ()
         seen.add(cons.variable)
@@ -338,8 +349,8 @@ def _rule_findings(rb: RuleBase, rule: Rule) -> Iterator[_RuleFinding]:
         yield f"rule weight must be in [0, 1], got {_fmt(rule.weight)}", ("with",), ()
 
 
-def _check_rule(rb: RuleBase, i: int, rule: Rule) -> list[Finding]:
-    found = list(_rule_findings(rb, rule))
+def _check_rule(names: _Names, i: int, rule: Rule) -> list[Finding]:
+    found = list(_rule_findings(names, rule))
     offsets = _slot_offsets(rule) if found else {}  # parse the text only to point at a problem
     return [
         Finding(("rules", i), message, offsets.get(slot), refers) for message, slot, refers in found
@@ -351,8 +362,9 @@ def findings(rb: RuleBase) -> list[Finding]:
     found = [*_check_variables(rb), *_check_operators(rb)]
     if not rb.rules:
         found.append(Finding(("rules",), "no rules: at least one rule is needed"))
+    names = _names(rb)
     for i, rule in enumerate(rb.rules):
-        found.extend(_check_rule(rb, i, rule))
+        found.extend(_check_rule(names, i, rule))
     return found
 
 
