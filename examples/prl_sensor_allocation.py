@@ -6,7 +6,8 @@ allocation and team motion policies separately, from a common reward
 (:mod:`fuzzyrl.agents.coevolutionary_prl`). Performance is the team's summed reward per step of
 the greedy policies over ``--eval-episodes`` evaluation episodes (the same evaluation worlds before
 and after learning); "before" is the initial rulebases' policy (every θ = 0, so every candidate
-ties and the tie-break is uniformly random).
+ties and the tie-break is uniformly random). Training: ``--train-steps`` (ours: 20 000, 100
+episodes of 200 steps — at 6 000 the λ = 0 runs have not converged yet).
 
 Writes to ``--out``:
 
@@ -95,7 +96,7 @@ def main(argv: list[str] | None = None) -> None:
     """Parse the arguments, run every λ on every seed, write the results."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=10)
-    parser.add_argument("--train-steps", type=int, default=6000)
+    parser.add_argument("--train-steps", type=int, default=20000)
     parser.add_argument("--eval-episodes", type=int, default=5)
     parser.add_argument("--out", type=Path, default=Path("runs/prl_sensor_allocation"))
     parser.add_argument(

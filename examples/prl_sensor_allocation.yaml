@@ -8,6 +8,6 @@ agent: coevolutionary_prl
 rulebase: sensor_allocation.yaml       # the sensor policy; motion: the shipped sensor_motion.yaml
 config: {trace_decay: 0.0}
 seeds: 10
-total_steps: 6000                      # training steps (30 episodes of 200)
-evaluate_every: {steps: 2000, n_episodes: 5}   # the greedy team on 5 fixed evaluation episodes
+total_steps: 20000                     # training steps (100 episodes of 200; ours)
+evaluate_every: {steps: 5000, n_episodes: 5}   # the greedy team on 5 fixed evaluation episodes
 out: runs/prl_sensor_allocation
