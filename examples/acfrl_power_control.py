@@ -256,6 +256,7 @@ def plot(
         ax.set_ylim(0.98 * res["exact"]["optimal_cost"][j], 1.05 * top)
         ax.set_title(f"λ = {rate:g}")
         ax.set_xlabel("training steps")
+        ax.ticklabel_format(axis="x", style="sci", scilimits=(0, 0))
         if j == 0:
             ax.set_ylabel("exact average cost")
     axes[0, 0].legend(fontsize=7)
