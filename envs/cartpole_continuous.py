@@ -11,6 +11,7 @@ import numpy as np
 import numpy.typing as npt
 from gymnasium import spaces
 from gymnasium.envs.classic_control import utils
+from gymnasium.utils import seeding
 from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
@@ -247,11 +248,17 @@ class CartPoleContinuousVectorEnv(
     """``num_envs`` copies of :class:`CartPoleContinuousEnv` stepped as one numpy batch.
 
     The arguments, spaces, rewards and episode ends are those of the single env (see its
-    docstring); actions have shape ``(num_envs, 1)``. Sub-environments reset on the step after
-    their episode ended (``AutoresetMode.NEXT_STEP``, as Gymnasium's ``CartPoleVectorEnv``): that
-    step returns the new starting observation with reward 0 and no episode end. The internal
-    state ``state`` has shape ``(4, num_envs)`` and is float64. ``info["failure"]`` is the
-    boolean array of failures (with the mask ``info["_failure"]``).
+    docstring); actions have shape ``(num_envs, 1)``. By default sub-environments reset on the
+    step after their episode ended (``AutoresetMode.NEXT_STEP``, as Gymnasium's
+    ``CartPoleVectorEnv``): that step returns the new starting observation with reward 0 and no
+    episode end. With ``autoreset_mode="disabled"`` nothing resets by itself: the caller resets
+    the sub-environments it chooses with ``reset(seed=[...], options={"reset_mask": mask})``,
+    and sub-environment i then starts exactly where a single env's ``reset(seed=seed[i])``
+    would (its own generator; an int seed s means s + i, as in ``SyncVectorEnv``; ``None``
+    continues that sub-environment's generator) — so N agents trained in one batch meet the
+    episodes they would meet alone. The internal state ``state`` has shape ``(4, num_envs)`` and
+    is float64. ``info["failure"]`` is the boolean array of failures (with the mask
+    ``info["_failure"]``).
     """
 
     metadata = {
@@ -260,8 +267,23 @@ class CartPoleContinuousVectorEnv(
         "autoreset_mode": AutoresetMode.NEXT_STEP,
     }
 
-    def __init__(self, num_envs: int = 1, **kwargs: Any) -> None:
+    def __init__(
+        self,
+        num_envs: int = 1,
+        autoreset_mode: str | AutoresetMode = AutoresetMode.NEXT_STEP,
+        **kwargs: Any,
+    ) -> None:
         """``kwargs`` are the arguments of :class:`CartPoleContinuousEnv`, with its defaults."""
+        modes = {"next_step": AutoresetMode.NEXT_STEP, "disabled": AutoresetMode.DISABLED}
+        mode = modes.get(autoreset_mode) if isinstance(autoreset_mode, str) else autoreset_mode
+        if mode not in modes.values():
+            raise ValueError(
+                f"autoreset_mode must be 'next_step' or 'disabled' (or the AutoresetMode), "
+                f"got {autoreset_mode!r}"
+            )
+        self.autoreset_mode = mode
+        self.metadata = {**type(self).metadata, "autoreset_mode": mode}
+        self._sub_rngs: list[np.random.Generator | None] = [None] * num_envs
         template = CartPoleContinuousEnv(**kwargs)
         self.num_envs = num_envs
         self.physics = template.physics
@@ -299,7 +321,7 @@ class CartPoleContinuousVectorEnv(
         reward = _reward(terminated, self.sutton_barto_reward)
 
         done_before = self.prev_done
-        n_reset = int(done_before.sum())
+        n_reset = int(done_before.sum()) if self.autoreset_mode is AutoresetMode.NEXT_STEP else 0
         if n_reset:
             self.state[:, done_before] = self.np_random.uniform(
                 low=self._low, high=self._high, size=(4, n_reset)
@@ -315,12 +337,42 @@ class CartPoleContinuousVectorEnv(
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[npt.NDArray[np.float32], dict[str, Any]]:
-        """Draw every starting state uniformly from ``(low, high)``, default ``(-0.05, 0.05)``."""
+        """Draw every starting state uniformly from ``(low, high)``, default ``(-0.05, 0.05)``.
+
+        Without autoreset: only the sub-environments of ``options["reset_mask"]`` (all by
+        default), each from its own seed (see the class docstring).
+        """
+        if self.autoreset_mode is AutoresetMode.DISABLED:
+            return self._reset_each(seed, options)
         super().reset(seed=seed)
         self._low, self._high = utils.maybe_parse_reset_bounds(options, -0.05, 0.05)
         self.state = self.np_random.uniform(low=self._low, high=self._high, size=(4, self.num_envs))
         self.steps = np.zeros(self.num_envs, dtype=np.int64)
         self.prev_done = np.zeros(self.num_envs, dtype=np.bool_)
+        return self.state.T.astype(np.float32), {}
+
+    def _reset_each(
+        self, seed: int | list[int | None] | None, options: dict[str, Any] | None
+    ) -> tuple[npt.NDArray[np.float32], dict[str, Any]]:
+        n = self.num_envs
+        mask = np.asarray((options or {}).get("reset_mask", np.ones(n, dtype=np.bool_)), bool)
+        if mask.shape != (n,):
+            raise ValueError(f"reset_mask must have shape ({n},), got {mask.shape}")
+        if seed is None or isinstance(seed, int | np.integer):
+            seeds = [None if seed is None else int(seed) + i for i in range(n)]
+        else:
+            seeds = list(seed)
+            if len(seeds) != n:
+                raise ValueError(f"expected {n} seeds, got {len(seeds)}")
+        self._low, self._high = utils.maybe_parse_reset_bounds(options, -0.05, 0.05)
+        if self.state is None:
+            self.state = np.zeros((4, n))
+        for i in np.flatnonzero(mask):
+            if seeds[i] is not None or self._sub_rngs[i] is None:
+                self._sub_rngs[i], _ = seeding.np_random(seeds[i])
+            self.state[:, i] = self._sub_rngs[i].uniform(low=self._low, high=self._high, size=(4,))
+        self.steps[mask] = 0
+        self.prev_done[mask] = False
         return self.state.T.astype(np.float32), {}
 
     def render(self) -> list[npt.NDArray[np.uint8]] | None:
