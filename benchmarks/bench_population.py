@@ -9,10 +9,11 @@ after the other by :func:`fuzzyrl.train.loop.run`, each on its own env for ``--s
 against the population of the same seeds (:mod:`fuzzyrl.agents.population`) for the same steps,
 
 * **list**: over one single env a member (``gym.make``), stepped in turn;
-* **vector**: over the env's native vector env, extended here with what a population needs and
-  the native cart-pole vector envs lack — no autoreset and ``reset(seed=[...],
-  options={"reset_mask": mask})`` resetting sub-env ``i`` as the single env resets with that
-  seed (:func:`seeded_resets`; a stand-in for that env feature, not part of the library).
+* **vector**: over the env's native vector env without autoreset, whose ``reset(seed=[...],
+  options={"reset_mask": mask})`` resets sub-env ``i`` as the single env resets with that seed:
+  ``CartPoleContinuousVectorEnv(autoreset_mode="disabled")`` for GARIC; Gymnasium's
+  ``CartPoleVectorEnv`` lacks that mode, so for FQL it is added here by :func:`seeded_resets`
+  (a stand-in written in this benchmark, not part of the library).
 
 Both populations are checked against the sequential runs (records, learned arrays and RNG
 states; 1e-9): ``identical`` in the results. PRL's learner is a component without an env
@@ -86,13 +87,14 @@ def _garic_rulebase() -> Any:
     return detune(load_rulebase(rulebase_path("cartpole_garic")), 0)
 
 
-#: learner → (agent class, population class, env id, native vector env, rulebase, config)
-LEARNERS: dict[str, tuple[type, type, str, type, Callable[[], Any], Any]] = {
+#: learner → (agent class, population class, env id, vector env without autoreset (a callable
+#: of num_envs), rulebase, config)
+LEARNERS: dict[str, tuple[type, type, str, Callable[..., Any], Callable[[], Any], Any]] = {
     "fql": (
         FQL,
         FQLPopulation,
         "CartPole-v1",
-        CartPoleVectorEnv,
+        seeded_resets(CartPoleVectorEnv),
         lambda: load_rulebase(rulebase_path("fql_cartpole")),
         FQLConfig(gamma=0.99, learning_rate=0.05, trace_decay=0.9, epsilon=0.1, q_init=100.0),
     ),
@@ -100,7 +102,7 @@ LEARNERS: dict[str, tuple[type, type, str, type, Callable[[], Any], Any]] = {
         FQL,
         FQLPopulation,
         "CartPole-v1",
-        CartPoleVectorEnv,
+        seeded_resets(CartPoleVectorEnv),
         lambda: load_rulebase(rulebase_path("fql_cartpole")),
         FQLConfig(
             gamma=0.99,
@@ -115,7 +117,7 @@ LEARNERS: dict[str, tuple[type, type, str, type, Callable[[], Any], Any]] = {
         GARIC,
         GARICPopulation,
         "fuzzyrl/CartPoleContinuous-v0",
-        CartPoleContinuousVectorEnv,
+        lambda num_envs: CartPoleContinuousVectorEnv(num_envs, autoreset_mode="disabled"),
         _garic_rulebase,
         GARICConfig(observation=("x", "x_dot", "theta", "theta_dot")),
     ),
@@ -179,7 +181,7 @@ def bench(name: str, n_agents: int, steps: int) -> dict[str, Any]:
     }
     drivers = {
         "list": lambda: [gym.make(env_id) for _ in seeds],
-        "vector": lambda: seeded_resets(vector_cls)(num_envs=n_agents),
+        "vector": lambda: vector_cls(num_envs=n_agents),
     }
     for mode, make_envs in drivers.items():
         pop = pop_cls(rb, *spaces, seeds=seeds, config=config)
