@@ -57,27 +57,32 @@ def _garic(env: gym.Env, config: GARICConfig) -> GARIC:
 
 
 def act_learn(steps: int, config: GARICConfig) -> tuple[float, float]:
-    """µs a step of act + observe (wall, CPU), the env step excluded."""
+    """µs a step of act + observe (wall, CPU), the env step excluded.
+
+    A trajectory of ``steps`` transitions is recorded first (GARIC acting and learning); a fresh
+    agent then acts and learns along it, timed as a whole (no timer calls inside the loop).
+    """
     env = _env(steps + 1)
-    agent = _garic(env, config)
+    recorder = _garic(env, config)
     obs, info = env.reset(seed=0)
-    agent.on_episode_start(obs, info)
-    wall = cpu = 0.0
+    trajectory = []
     for _ in range(steps):
-        w0, c0 = time.perf_counter(), time.process_time()
-        action = agent.act(obs)
-        w1, c1 = time.perf_counter(), time.process_time()
+        action = recorder.act(obs)
         nxt, reward, terminated, truncated, info = env.step(action)
-        w2, c2 = time.perf_counter(), time.process_time()
-        agent.observe(obs, action, reward, nxt, terminated, truncated, info)
-        w3, c3 = time.perf_counter(), time.process_time()
-        wall += (w1 - w0) + (w3 - w2)
-        cpu += (c1 - c0) + (c3 - c2)
+        recorder.observe(obs, action, reward, nxt, terminated, truncated, info)
+        trajectory.append((obs, reward, nxt, terminated, truncated, info))
         obs = nxt
         if terminated or truncated:
-            agent.on_episode_end(terminated, truncated, info)
+            recorder.on_episode_end(terminated, truncated, info)
             obs, info = env.reset()
-            agent.on_episode_start(obs, info)
+    agent = _garic(env, config)
+    wall, cpu = time.perf_counter(), time.process_time()
+    for obs, reward, nxt, terminated, truncated, info in trajectory:
+        action = agent.act(obs)
+        agent.observe(obs, action, reward, nxt, terminated, truncated, info)
+        if terminated or truncated:
+            agent.on_episode_end(terminated, truncated, info)
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     return 1e6 * wall / steps, 1e6 * cpu / steps
 
 

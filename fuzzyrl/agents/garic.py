@@ -158,8 +158,11 @@ class GARIC(Agent):
         fis = self.fis
         if fis.n_outputs != 1:
             raise ValueError(f"GARIC drives one output, the rulebase has {fis.n_outputs}")
-        self._lo = np.asarray(self.action_space.low, dtype=np.float64).reshape(-1)
-        self._hi = np.asarray(self.action_space.high, dtype=np.float64).reshape(-1)
+        low = np.asarray(self.action_space.low, dtype=np.float64).reshape(-1)
+        high = np.asarray(self.action_space.high, dtype=np.float64).reshape(-1)
+        if low.size != 1:
+            raise ValueError(f"GARIC needs a one-dimensional Box action space, got {low.size}")
+        self._lo0, self._hi0 = float(low[0]), float(high[0])
         self._dtype = self.action_space.dtype
         # AEN on inputs scaled to [-1, 1] by the rulebase ranges, plus a bias input
         self._mid = 0.5 * (fis.lo + fis.hi)
@@ -177,15 +180,13 @@ class GARIC(Agent):
         self._stats = _EpisodeStats()
 
     # -- networks -------------------------------------------------------------------------------
-    def _aen_input(self, x: Array) -> Array:
+    def _aen_input(self, x: Array, features: tuple[Array, Array] | None = None) -> Array:
+        """AEN inputs at ``x``; ``features`` = (memberships, strengths) there, if known."""
         kind = self.config.aen_inputs
         if kind != "state":
-            if self._kernel is not None:
-                mu, w = self._kernel.features(x)
-            else:
-                ev = self.fis.evaluate(x[None, :])
-                mu, w = ev.memberships[0], ev.strengths[0]
-            f = w if kind == "strengths" else mu
+            if features is None:
+                features = self._features(x)
+            f = features[1] if kind == "strengths" else features[0]
             u = np.empty(f.size + 1)
             u[:-1] = f
         else:
@@ -200,12 +201,19 @@ class GARIC(Agent):
     def _value(self, u: Array, y: Array) -> float:
         return float(self.aen_b @ u + self.aen_c @ y)
 
-    def _asn(self, x: Array) -> tuple[float, Array]:
-        """Recommended force F and ∂F/∂params at one state."""
+    def _features(self, x: Array) -> tuple[Array, Array]:
+        """Memberships and rule strengths at one state."""
+        if self._kernel is not None:
+            return self._kernel.features(x)
+        ev = self.fis.evaluate(x[None, :])
+        return ev.memberships[0], ev.strengths[0]
+
+    def _asn(self, x: Array) -> tuple[float, Array, tuple[Array, Array]]:
+        """Recommended force F, ∂F/∂params and (memberships, strengths) at one state."""
         if self._kernel is not None:
             return self._kernel(x)
         g = self.fis.gradient(x[None, :])
-        return float(g.outputs[0, 0]), g.d_params[0, 0]
+        return float(g.outputs[0, 0]), g.d_params[0, 0], (g.memberships[0], g.strengths[0])
 
     def _sigma(self, v: float) -> float:
         """The SAM's σ: of the last r̂ (the paper's) or of the AEN's prediction v (SRV)."""
@@ -234,8 +242,8 @@ class GARIC(Agent):
 
     def act(self, obs: Any) -> Array:
         x = self.inputs(obs)
-        F, dF = self._asn(x)
-        u = self._aen_input(x)
+        F, dF, features = self._asn(x)
+        u = self._aen_input(x, features)
         y = self._hidden(u)
         v = self._value(u, y)
         sigma = self._sigma(v)
@@ -249,7 +257,8 @@ class GARIC(Agent):
         return self._action(F_applied)
 
     def _action(self, F: float) -> Array:
-        return np.clip(np.array([F]), self._lo, self._hi).astype(self._dtype)
+        """F clipped to the (one-dimensional) action box, in the space's dtype."""
+        return np.array([min(max(F, self._lo0), self._hi0)], dtype=self._dtype)
 
     def observe(
         self,
@@ -275,7 +284,7 @@ class GARIC(Agent):
             r_hat = r + cfg.gamma * self._value(u1, self._hidden(u1)) - v_tt
         if cfg.use_aen:
             y = t["y"]
-            eb, ec, ea = t["u"], y, np.outer(y * (1.0 - y) * np.sign(self.aen_c), t["u"])
+            eb, ec, ea = t["u"], y, (y * (1.0 - y) * np.sign(self.aen_c))[:, None] * t["u"]
             if cfg.aen_trace > 0.0:
                 lam = cfg.aen_trace
                 for trace, e in zip(self._aen_traces, (eb, ec, ea), strict=True):
@@ -323,9 +332,9 @@ class GARIC(Agent):
     def predict(self, obs: Any, deterministic: bool = True) -> Array:
         """The ASN's force (``deterministic``) or the SAM's perturbation of it (σ of the last r̂)."""
         x = self.inputs(obs)
-        F, _ = self._asn(x)
+        F, _, features = self._asn(x)
         if not deterministic:
-            u = self._aen_input(x)
+            u = self._aen_input(x, features)
             F += self._sigma(self._value(u, self._hidden(u))) * float(self.rng.standard_normal())
         return self._action(F)
 
@@ -452,6 +461,7 @@ class _TriangleLMOMKernel:
         self.onehot[self.cterm, self.rows] = 1.0
         self.default = out.default
         self.n_params = fis.params.size
+        self._sentinel = np.full(self.n_terms + 1, 1000.0)
 
     @classmethod
     def build(cls, fis: CompiledFIS) -> _TriangleLMOMKernel | None:
@@ -477,7 +487,7 @@ class _TriangleLMOMKernel:
         cx = self.c - x
         il = 1.0 / (self.b - self.a)
         ir = 1.0 / (self.c - self.b)
-        me = np.full(self.n_terms + 1, 1000.0)
+        me = self._sentinel.copy()
         np.maximum(np.minimum(xa * il, cx * ir), 0.0, out=me[:-1])
         G = me[self.ant_idx]  # [R, S]
         if self.softmin:
@@ -494,8 +504,9 @@ class _TriangleLMOMKernel:
         *_, mu, _, _, _, w_raw = self._forward(x)
         return mu, (w_raw if self.weights is None else w_raw * self.weights)
 
-    def __call__(self, x: Array) -> tuple[float, Array]:
-        xa, cx, il, ir, _, G, e, se, w_raw = self._forward(x)
+    def __call__(self, x: Array) -> tuple[float, Array, tuple[Array, Array]]:
+        """F, ∂F/∂params and (memberships, strengths) of one state."""
+        xa, cx, il, ir, mu, G, e, se, w_raw = self._forward(x)
         w = w_raw if self.weights is None else w_raw * self.weights
         MH = self.P_out[self.cterm] @ self._mid_half  # [R, 2]: ½(a + c), b − ½(a + c)
         half = MH[:, 1]
@@ -503,7 +514,7 @@ class _TriangleLMOMKernel:
         S = w.sum()
         grad = np.zeros(self.n_params)
         if S <= 0.0:
-            return self.default, grad
+            return self.default, grad, (mu, w)
         F = float(w @ z) / S
         dF_dw = (z - F + w * half) / S
         if self.weights is not None:
@@ -527,7 +538,7 @@ class _TriangleLMOMKernel:
         dmu[:, 0] = gl * xb
         dmu[:, 1] = gr * cx - gl * xa
         dmu[:, 2] = gr * xb
-        return F, grad
+        return F, grad, (mu, w)
 
 
 def detune(

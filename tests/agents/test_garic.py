@@ -65,12 +65,12 @@ def test_kernel_equals_the_engine_and_follows_in_place_updates(base, conjunction
     for step in range(2):
         for x in _states(300, rng):
             g = fis.gradient(x[None, :])
-            F, dF = kernel(x)
+            F, dF, (mu_k, w_k) = kernel(x)
             assert F == pytest.approx(g.outputs[0, 0], abs=1e-12)
             np.testing.assert_allclose(dF, g.d_params[0, 0], atol=1e-10)
-            mu, w = kernel.features(x)
-            np.testing.assert_allclose(w, g.strengths[0], atol=1e-12)
-            np.testing.assert_allclose(mu, g.memberships[0], atol=1e-12)
+            for mu, w in (kernel.features(x), (mu_k, w_k)):
+                np.testing.assert_allclose(w, g.strengths[0], atol=1e-12)
+                np.testing.assert_allclose(mu, g.memberships[0], atol=1e-12)
         fis.params += rng.uniform(0.0, 0.01, fis.params.size) * (step + 1)  # feet move apart
         fis.params[1::3] -= 0.005
 
