@@ -87,7 +87,7 @@ def test_step_sizes_are_two_timescale():
 
 def test_save_load_continues_exactly(tmp_path):
     agent, env = make_agent(0.4, seed=3)
-    agent.learn(env, total_steps=25_000, progress_bar=False)
+    agent.learn(env, total_steps=12_000, progress_bar=False)  # the actor starts at 10 000
     agent.save(tmp_path / "acfrl.zip")
     loaded = ACFRL.load(tmp_path / "acfrl.zip")
     for a in (agent, loaded):
