@@ -94,7 +94,9 @@ def test_save_load_continues_exactly(tmp_path):
         a.learn(PowerControlEnv(arrival_rate=0.4), total_steps=2_000, progress_bar=False)
     np.testing.assert_array_equal(agent.fis.params, loaded.fis.params)
     np.testing.assert_array_equal(agent.critic_weights, loaded.critic_weights)
+    np.testing.assert_array_equal(agent.actor_average, loaded.actor_average)
     assert agent.average_cost == loaded.average_cost
+    assert not np.array_equal(agent.fis.params, agent.fis.initial_params)  # the actor learned
 
 
 def test_tuned_actor_backs_off_when_the_channel_is_bad():
