@@ -63,6 +63,13 @@ reading below: ours]
     applied F'; 0 on a trial's first step) [ours]; none when σ = 0 (GARIC's SAM σ of the AEN
     value can vanish) [ours]. The winner's own step is GARIC's, as in GARIC-Q.
 
+Coupling to GARIC
+    GARIC-Q drives its members through the agent hooks only (``on_episode_start`` at a takeover,
+    ``act``, ``observe``, ``on_episode_end``, ``predict``) and persists them through their
+    ``_arrays`` / ``_set_arrays``. MULTI-GARIC-Q also reads the winner's step record (``_t``:
+    v, F', σ) and ``_r_hat``, and takes the hypothetical ASN steps with ``_asn`` and
+    ``_update_asn``; the members' own hyper-parameters are GARIC's defaults.
+
 Speed
     Agents whose rulebases differ only in label parameters (K perturbations of one base) form a
     *structure*: their rule strengths at a state are one population call of the engine,
