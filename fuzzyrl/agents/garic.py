@@ -110,12 +110,12 @@ class GARICConfig(AgentConfig):
     beta_h: float = 0.06  #: AEN hidden-layer rate [ours]
     hidden: int = 5  #: AEN hidden units [ours, Anderson 1989's value]
     init_scale: float = 0.1  #: AEN initial weights uniform on ±init_scale [ours]
-    eta: float = 0.5  #: ASN rate of the consequent labels (normalised units) [ours]
+    eta: float = 0.3  #: ASN rate of the consequent labels (normalised units) [ours]
     eta_antecedent: float = 0.01  #: ASN rate of the antecedent labels (normalised units) [ours]
     #: correlation ρ of successive SAM perturbations, s_t = ρ s_{t−1} + √(1−ρ²) ε_t (0: the
     #: paper's independent draws) [ours]
     sam_correlation: float = 0.0
-    sigma_scale: float = 2.5  #: SAM σ scale, newtons [ours]
+    sigma_scale: float = 3.5  #: SAM σ scale, newtons [ours]
     #: "r_hat": σ = sigma_scale · exp(−r̂[t−1]) (the paper's); "value": σ = sigma_scale ·
     #: clip(−v[t,t], 0, 1), decreasing in the AEN's prediction (Gullapalli's SRV) [ours]
     sam_sigma: str = "value"
