@@ -28,7 +28,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from fuzzyrl import __version__
-from fuzzyrl.errors import RulebaseError
+from fuzzyrl.errors import Problem, RulebaseError
+from fuzzyrl.fuzzy.model import Location
 
 #: exit status: success, bad input (or bad usage), interrupted (Ctrl-C, as a shell reports it).
 OK, BAD_INPUT, INTERRUPTED = 0, 2, 130
@@ -202,6 +203,43 @@ def evaluate(args: argparse.Namespace) -> int:
     from fuzzyrl.train.experiment import evaluate_command
 
     return evaluate_command(args.run_dir, args.episodes, args.max_steps, not args.stochastic)
+
+
+# -- convert ------------------------------------------------------------------------------------
+#: file formats by extension: the rulebase YAML and fuzzylite's FLL.
+_FORMATS = {".yaml": "yaml", ".yml": "yaml", ".fll": "fll"}
+
+
+def _convert_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("source", metavar="IN", help="a rulebase .yaml or a fuzzylite .fll file")
+    parser.add_argument("target", metavar="OUT", help="the file to write: .yaml or .fll")
+
+
+def _format(path: str) -> str:
+    fmt = _FORMATS.get(Path(path).suffix.lower())
+    if fmt is None:
+        known = ", ".join(sorted(_FORMATS))
+        raise RulebaseError(
+            Problem(Location(path), f"unknown file format '{Path(path).suffix}' (expected {known})")
+        )
+    return fmt
+
+
+@command("convert", "convert a rulebase between YAML and fuzzylite's FLL", _convert_arguments)
+def convert(args: argparse.Namespace) -> int:
+    """Read IN (validated, with located errors) and write it as OUT, atomically."""
+    from fuzzyrl.io.atomic import write_text_atomic
+    from fuzzyrl.io.fll import dump_fll, load_fll
+    from fuzzyrl.io.yaml_io import dump_rulebase, load_rulebase
+
+    source, target = _format(args.source), _format(args.target)
+    rb = load_rulebase(args.source) if source == "yaml" else load_fll(args.source)
+    if target == "yaml":
+        dump_rulebase(rb, args.target)
+    else:
+        write_text_atomic(args.target, dump_fll(rb))
+    print(f"{args.source} -> {args.target} ({len(rb.inputs)} inputs, {len(rb.rules)} rules)")
+    return OK
 
 
 # -- the program --------------------------------------------------------------------------------
