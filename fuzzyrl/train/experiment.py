@@ -524,7 +524,9 @@ def run_all(
         "env": exp.env,
         "env_kwargs": exp.env_kwargs,
         "horizon": results[0].horizon if results else None,
-        "seeds": {str(r.seed): r.metrics() for r in results},
+        "seeds": {  # NaN (undefined) is written as null: strict JSON
+            str(r.seed): {k: None if v != v else v for k, v in r.metrics().items()} for r in results
+        },
     }
     atomic_write(folder / "summary.json", json.dumps(summary, indent=1))
     plot_learning_curve(
