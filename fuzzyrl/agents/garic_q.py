@@ -415,7 +415,10 @@ class MultiGARICQ(GARICQ):
         winner = self.members[k]
         t = winner._t  # the winner's step: shared v[t,t], applied F', SAM draw
         sigma = t["sigma"]  # σ of this step's SAM
-        recommended = [(j, *m._asn(m.inputs(obs))) for j, m in enumerate(self.members) if j != k]
+        # every other agent's recommendation F_j and ∂F_j/∂p_j at x (the first two of ``_asn``)
+        recommended = [
+            (j, *m._asn(m.inputs(obs))[:2]) for j, m in enumerate(self.members) if j != k
+        ]
         winner.observe(obs, action, reward, next_obs, terminated, truncated, info)
         r_hat = winner._r_hat  # the shared critic's r̂ of this transition
         v, F = t["v"], t["F"]

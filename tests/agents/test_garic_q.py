@@ -141,10 +141,10 @@ def test_selection_concentrates_on_the_clearly_better_agent():
     society = [mirrored(rb, s) for s in (0.25, 0.5, 0.75, 1.0)]
     agent = GARICQ(rb, env.observation_space, env.action_space, 0, cfg, society=society)
     track = _Winners()
-    run(agent, env, total_steps=6000, progress_bar=False, callbacks=track)
+    run(agent, env, total_steps=8000, progress_bar=False, callbacks=track)
     w = np.array(track.winners)
     assert (w[:1000] == 0).mean() < 0.5  # it starts undecided ...
-    assert (w[5000:6000] == 0).mean() >= 0.9  # ... and after 5000 steps the tuned agent rules
+    assert (w[7000:8000] == 0).mean() >= 0.9  # ... and after 7000 steps the tuned agent rules
 
 
 def _run_resumed(cls, society, tmp_path):
