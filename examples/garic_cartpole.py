@@ -32,7 +32,7 @@ import envs  # noqa: F401 - registers the fuzzyrl/* ids
 from fuzzyrl import load_rulebase
 from fuzzyrl.agents import GARIC
 from fuzzyrl.errors import RulebaseError
-from fuzzyrl.train.atomic import atomic_write
+from fuzzyrl.io.atomic import atomic_write
 from fuzzyrl.train.experiment import load_experiment, run_all, summary_line
 from fuzzyrl.train.loop import episode_seed, evaluate_policy
 

@@ -228,7 +228,7 @@ def _format(path: str) -> str:
 @command("convert", "convert a rulebase between YAML and fuzzylite's FLL", _convert_arguments)
 def convert(args: argparse.Namespace) -> int:
     """Read IN (validated, with located errors) and write it as OUT, atomically."""
-    from fuzzyrl.io.atomic import write_text_atomic
+    from fuzzyrl.io.atomic import atomic_write
     from fuzzyrl.io.fll import dump_fll, load_fll
     from fuzzyrl.io.yaml_io import dump_rulebase, load_rulebase
 
@@ -237,7 +237,7 @@ def convert(args: argparse.Namespace) -> int:
     if target == "yaml":
         dump_rulebase(rb, args.target)
     else:
-        write_text_atomic(args.target, dump_fll(rb))
+        atomic_write(args.target, dump_fll(rb))
     print(f"{args.source} -> {args.target} ({len(rb.inputs)} inputs, {len(rb.rules)} rules)")
     return OK
 

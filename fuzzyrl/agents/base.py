@@ -50,7 +50,7 @@ import numpy as np
 from gymnasium import spaces
 
 from fuzzyrl.fuzzy.model import RuleBase
-from fuzzyrl.train.atomic import atomic_write
+from fuzzyrl.io.atomic import atomic_write
 
 Array = np.ndarray
 A = TypeVar("A", bound="Agent")
@@ -282,7 +282,7 @@ class Agent(ABC):
         The zip holds ``meta.json`` (agent name, config, seed, counters, RNG state, spaces,
         learner scalars), ``arrays.npz`` (the flat rulebase parameters and the learner's own
         arrays) and ``rulebase.yaml`` (the rulebase as it was compiled). An interrupted save
-        leaves any previous file at ``path`` intact (:func:`fuzzyrl.train.atomic.atomic_write`).
+        leaves any previous file at ``path`` intact (:func:`fuzzyrl.io.atomic.atomic_write`).
         """
         meta = {
             "format": SAVE_FORMAT,

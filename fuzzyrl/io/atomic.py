@@ -1,46 +1,60 @@
-"""Atomic file writes: a reader sees the old file or the new one, never half of one."""
+"""Atomic file writes: a reader sees the old file or the new one, never half of one.
+
+Every file fuzzyrl writes — rulebases, checkpoints, metrics, results, figures — goes through
+:func:`atomic_write`: the bytes go to a temporary file in the target's directory, are flushed and
+``fsync``-ed, and the temporary file then replaces the target with :func:`os.replace` (atomic on
+POSIX and Windows when both are on the same file system). If the process dies before the
+replace, the previous file is untouched and only a stray ``.tmp`` file is left behind.
+"""
 
 from __future__ import annotations
 
 import contextlib
 import os
-import secrets
 import shutil
+import tempfile
+from pathlib import Path
 
 
-def write_text_atomic(path: str | os.PathLike[str], text: str) -> None:
-    """Write ``text`` (UTF-8) to ``path`` atomically.
+def atomic_write(path: str | os.PathLike[str], data: bytes | str) -> Path:
+    """Write ``data`` (text as UTF-8, ``\\n`` line ends) to ``path`` atomically; return the path.
 
-    The text goes to a temporary file in the same directory, which is flushed and fsync'ed and
-    then renamed over ``path`` with :func:`os.replace`. An existing file's permissions are kept;
-    a new file gets the usual ``0o666`` less the umask.
-
-    Parameters
-    ----------
-    path
-        The destination file; its directory must exist.
-    text
-        The contents (written with ``\\n`` line ends).
+    Parent directories are created. An existing file's permissions are kept; a new file gets
+    the usual ``0o666`` less the umask.
     """
-    path = os.fspath(path)
-    directory = os.path.dirname(os.path.abspath(path))
-    tmp = os.path.join(directory, f".{os.path.basename(path)}.{secrets.token_hex(6)}.tmp")
-    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    payload = data.encode("utf-8") if isinstance(data, str) else data
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        if os.path.exists(path):
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(payload)
+            fh.flush()
+            os.fsync(fh.fileno())
+        if path.exists():
             shutil.copymode(path, tmp)
+        else:
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
         raise
-    with contextlib.suppress(OSError):  # make the rename itself durable (POSIX)
-        dir_fd = os.open(directory, os.O_RDONLY)
-        try:
-            os.fsync(dir_fd)
-        finally:
-            os.close(dir_fd)
+    _fsync_dir(path.parent)
+    return path
+
+
+def _fsync_dir(directory: Path) -> None:
+    """Make the rename durable (a no-op where directories cannot be opened, e.g. Windows)."""
+    try:
+        fd = os.open(directory, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)

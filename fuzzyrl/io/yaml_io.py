@@ -65,7 +65,7 @@ from fuzzyrl.fuzzy.model import (
     Variable,
 )
 from fuzzyrl.fuzzy.validate import Finding, Path, findings, locate_findings
-from fuzzyrl.io.atomic import write_text_atomic
+from fuzzyrl.io.atomic import atomic_write
 from fuzzyrl.io.rule_grammar import RuleSyntaxError, parse_rule_spans
 
 #: the JSON Schema of the file format, shipped with the package.
@@ -677,5 +677,5 @@ def dump_rulebase(rb: RuleBase, path: str | os.PathLike[str] | None = None) -> s
     _yaml().dump(to_document(rb, path), buf)
     text = buf.getvalue()
     if path is not None:
-        write_text_atomic(path, text)
+        atomic_write(path, text)
     return text

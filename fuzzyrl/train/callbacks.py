@@ -21,7 +21,7 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from fuzzyrl.train.atomic import atomic_write
+from fuzzyrl.io.atomic import atomic_write
 
 if TYPE_CHECKING:  # pragma: no cover
     from fuzzyrl.train.loop import EpisodeRecord, LoopState

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from fuzzyrl.train.atomic import atomic_write
+from fuzzyrl.io.atomic import atomic_write
 
 
 def curve_stats(runs: Sequence[Sequence[float]]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

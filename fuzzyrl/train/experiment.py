@@ -32,7 +32,7 @@ Run folder (``out``)::
     seed_<s>/tuned.yaml  the learned rulebase
     seed_<s>/checkpoints/agent_ep<N>.zip, last.zip
 
-Every file is written atomically (:mod:`fuzzyrl.train.atomic`).
+Every file is written atomically (:mod:`fuzzyrl.io.atomic`).
 """
 
 from __future__ import annotations
@@ -473,7 +473,7 @@ def _callbacks(exp: Experiment, folder: Path) -> list[Any]:
 
 def run_seed(exp: Experiment, seed: int, folder: Path, progress_bar: bool = True) -> SeedResult:
     """Train one seed into ``folder`` (metrics.csv, agent.zip, tuned.yaml, checkpoints/)."""
-    from fuzzyrl.train.atomic import atomic_write
+    from fuzzyrl.io.atomic import atomic_write
     from fuzzyrl.train.loop import run
 
     folder = Path(folder)
@@ -510,7 +510,7 @@ def run_all(
     exp: Experiment, out: str | os.PathLike[str] | None = None, progress_bar: bool = True
 ) -> list[SeedResult]:
     """Every seed of ``exp`` into the run folder (see the module docstring)."""
-    from fuzzyrl.train.atomic import atomic_write
+    from fuzzyrl.io.atomic import atomic_write
     from fuzzyrl.train.curves import plot_learning_curve
 
     folder = Path(out) if out is not None else exp.out

@@ -194,7 +194,7 @@ def run_parallel_experiment(
         If the agent is not a team or the env not a PettingZoo module (or the reverse).
     """
     from fuzzyrl.agents import AGENTS
-    from fuzzyrl.train.atomic import atomic_write
+    from fuzzyrl.io.atomic import atomic_write
     from fuzzyrl.train.callbacks import write_csv
     from fuzzyrl.train.curves import plot_learning_curve
 

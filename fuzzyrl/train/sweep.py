@@ -70,6 +70,7 @@ from ruamel.yaml.comments import CommentedMap, CommentedSeq
 
 from fuzzyrl.errors import FuzzyRLError, Problem, RulebaseError, did_you_mean
 from fuzzyrl.fuzzy.model import Location
+from fuzzyrl.io.atomic import atomic_write
 from fuzzyrl.io.yaml_io import (
     TOP_KEYS,
     _is_number,
@@ -78,7 +79,6 @@ from fuzzyrl.io.yaml_io import (
     _Reader,
     _type_name,
 )
-from fuzzyrl.train.atomic import atomic_write
 from fuzzyrl.train.callbacks import write_csv
 
 SWEEP_KEYS = (

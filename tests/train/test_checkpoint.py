@@ -14,7 +14,7 @@ import envs  # noqa: F401 - registers the fuzzyrl/* ids
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents import GARIC, Agent, GARICConfig
 from fuzzyrl.agents.garic import detune
-from fuzzyrl.train import atomic
+from fuzzyrl.io import atomic
 from fuzzyrl.train.callbacks import CheckpointCallback
 from fuzzyrl.train.loop import run
 
