@@ -42,7 +42,10 @@ class GARICPopulation(Population[GARIC]):
         self.aen_c = np.stack([a.aen_c for a in self.members])
         self._groups = m._groups
         self._kernel = None if m._kernel is None else _PopulationKernel(m._kernel)
-        self._lo, self._hi, self._dtype = m._lo, m._hi, m._dtype
+        space = m.action_space
+        self._lo = np.asarray(space.low, dtype=np.float64).reshape(-1)
+        self._hi = np.asarray(space.high, dtype=np.float64).reshape(-1)
+        self._dtype = space.dtype
         self._ones = [1] * B
         self.r_hat = np.zeros(B)
         self.s = np.zeros(B)
