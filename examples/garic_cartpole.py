@@ -14,7 +14,7 @@ Prints the trials to success of every seed and writes, in ``--out``:
 Ablations (``--ablation``): ``no-antecedents`` (only the consequent labels learn), ``no-aen``
 (r̂ = r: no critic), ``min`` (the min conjunction instead of the softmin), ``paper-rule`` (the
 literal rule of spec §2: sgn(∂v/∂F), no eligibility trace, the critic on the scaled state, σ of
-r̂).
+r̂, the perturbation s = (F' − F)/σ).
 
     python examples/garic_cartpole.py --seeds 10 --out runs/garic_cartpole_10 --check-tuned
 """
@@ -49,6 +49,7 @@ ABLATIONS: dict[str, dict[str, object]] = {
         "config.trace": 0.0,
         "config.aen_inputs": "state",
         "config.sam_sigma": "r_hat",
+        "config.asn_perturbation": "s",
     },
 }
 

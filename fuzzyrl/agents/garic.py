@@ -39,6 +39,8 @@ Stochastic Action Modifier (SAM)
     newtons: ours; r̂ clipped to [−1, 1] there: ours], perturbation ``s = (F' − F)/σ`` [paper];
     the env receives F' clipped to the action space [ours]. ``sam_correlation`` ρ > 0 draws
     correlated perturbations ``s_t = ρ s_{t−1} + √(1−ρ²) ε_t`` [ours; 0 is the paper's].
+    ``sigma_decay`` d < 1 multiplies σ by d^n, n the steps balanced so far in the trial [ours;
+    1 is the paper's].
 
 ASN learning [paper's working rule, spec §2]
     ``Δp = η r̂[t+1] s[t] sgn(∂v/∂F) ∂F/∂p``, with ``∂F/∂p`` analytic at the state of time t
@@ -52,6 +54,12 @@ ASN learning [paper's working rule, spec §2]
     ``e ← λ e + (1 − λ) s sgn(∂v/∂F) ∂F/∂p`` (as Barto et al.'s ASE) [ours; 0 is the paper's]:
     the force acts on θ only through θ̇, a step later, so a one-step rule credits the wrong
     actions.
+    ``asn_perturbation="force"`` replaces ``s`` in the rule by ``(F' − F)/sigma_scale``, the
+    applied perturbation in units of the SAM's scale [ours; ``"s"`` is the paper's]: the paper's
+    ``s`` keeps unit variance however small σ gets, so where the critic predicts no failure
+    (σ → 0 in the SRV form) ``η r̂ s`` still moves the labels at full size, a random walk
+    uncorrelated with any exploration; scaled by σ the update fades with the exploration it
+    correlates (with ``eta=0.8``, the example's protocol: 7/10 seeds instead of 3/10).
     Rates are taken in coordinates where every variable's range has width 1 (see
     :func:`_update_groups`) [ours].
     p ranges over the consequent labels (rate ``eta``) and the antecedent labels (rate
@@ -101,7 +109,9 @@ class GARICConfig(AgentConfig):
     """GARIC's hyper-parameters.
 
     The sources publish none of the numbers: every default is [ours], chosen on the cart-pole
-    (the defaults are the configuration of ``examples/garic_cartpole.yaml``). The paper's
+    (the defaults are the configuration of ``examples/garic_cartpole.yaml``, except that the
+    example sets ``asn_perturbation="force"`` with ``eta=0.8``: ``GARICPopulation`` and
+    GARIC-Q implement the default ``"s"`` rule only). The paper's
     literal ASN rule is ``dv_dF="sign", trace=0.0, aen_inputs="state", sam_sigma="r_hat"``.
     """
 
@@ -119,10 +129,17 @@ class GARICConfig(AgentConfig):
     #: "r_hat": σ = sigma_scale · exp(−r̂[t−1]) (the paper's); "value": σ = sigma_scale ·
     #: clip(−v[t,t], 0, 1), decreasing in the AEN's prediction (Gullapalli's SRV) [ours]
     sam_sigma: str = "value"
+    #: σ is also multiplied by sigma_decay^n, n the steps balanced so far in the trial (1: no
+    #: decay, the paper's) [ours]
+    sigma_decay: float = 1.0
     #: "sign": the paper's sgn of the estimated ∂v/∂F; "none": drop it (r̂ s estimates ∂v/∂F)
     dv_dF: str = "none"
     #: decay λ of an eligibility trace of the ASN update (0: the paper's rule) [ours]
     trace: float = 0.5
+    #: the perturbation the ASN update correlates with r̂: "s" (the paper's s = (F' − F)/σ) or
+    #: "force" ((F' − F)/sigma_scale: the applied perturbation in units of the SAM scale, so
+    #: the update fades with σ instead of turning into a random walk) [ours]
+    asn_perturbation: str = "s"
     #: decay λ of eligibility traces of the AEN updates (TD(λ); 0: the paper's TD(0)) [ours]
     aen_trace: float = 0.0
     use_aen: bool = True  #: False: r̂ = r, no critic (ablation)
@@ -142,6 +159,10 @@ class GARICConfig(AgentConfig):
             )
         if self.sam_sigma not in ("r_hat", "value"):
             raise ValueError(f"sam_sigma must be 'r_hat' or 'value', got {self.sam_sigma!r}")
+        if self.asn_perturbation not in ("s", "force"):
+            raise ValueError(
+                f"asn_perturbation must be 's' or 'force', got {self.asn_perturbation!r}"
+            )
         if self.hidden < 1:
             raise ValueError(f"hidden must be at least 1, got {self.hidden}")
 
@@ -162,6 +183,7 @@ class GARIC(Agent):
         high = np.asarray(self.action_space.high, dtype=np.float64).reshape(-1)
         if low.size != 1:
             raise ValueError(f"GARIC needs a one-dimensional Box action space, got {low.size}")
+        self._lo, self._hi = low, high  # the action box (garic_population reads them)
         self._lo0, self._hi0 = float(low[0]), float(high[0])
         self._dtype = self.action_space.dtype
         # AEN on inputs scaled to [-1, 1] by the rulebase ranges, plus a bias input
@@ -217,13 +239,15 @@ class GARIC(Agent):
 
     def _sigma(self, v: float) -> float:
         """The SAM's σ: of the last r̂ (the paper's) or of the AEN's prediction v (SRV)."""
+        scale = self.config.sigma_scale * self._decay
         if self.config.sam_sigma == "value":
-            return self.config.sigma_scale * min(max(-v, 0.0), 1.0)
+            return scale * min(max(-v, 0.0), 1.0)
         # exp(−r̂) with r̂ clipped to [−1, 1]: σ within sigma_scale · [1/e, e] [the clip: ours]
-        return self.config.sigma_scale * float(np.exp(-min(max(self._r_hat, -1.0), 1.0)))
+        return scale * float(np.exp(-min(max(self._r_hat, -1.0), 1.0)))
 
     def _reset_trial(self) -> None:
         self._r_hat = 0.0  # r̂ = 0 at the start of a trial [paper]
+        self._decay = 1.0  # sigma_decay^(steps balanced in this trial)
         self._s = 0.0
         self._prev_v: float | None = None
         self._prev_F: float | None = None
@@ -295,7 +319,10 @@ class GARIC(Agent):
                 self.aen_b += (cfg.beta * r_hat) * eb
                 self.aen_c += (cfg.beta * r_hat) * ec
                 self.aen_a += (cfg.beta_h * r_hat) * ea
-        direction = t["s"] * self._dv_dF_sign(v_tt, t["F"])
+        s_t = t["s"]
+        if cfg.asn_perturbation == "force":
+            s_t = s_t * t["sigma"] / cfg.sigma_scale if cfg.sigma_scale > 0.0 else 0.0
+        direction = s_t * self._dv_dF_sign(v_tt, t["F"])
         if cfg.trace > 0.0:
             self._trace *= cfg.trace
             self._trace += (1.0 - cfg.trace) * direction * t["dF"]
@@ -305,6 +332,7 @@ class GARIC(Agent):
             self._update_asn(r_hat * direction, t["dF"])
         self._prev_v, self._prev_F = v_tt, t["F"]
         self._r_hat = r_hat
+        self._decay *= cfg.sigma_decay
         self._stats.add(r_hat, t["sigma"])
 
     def _dv_dF_sign(self, v: float, F: float) -> float:

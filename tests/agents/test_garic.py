@@ -145,6 +145,34 @@ def test_internal_reinforcement_and_aen_updates_are_the_papers(base) -> None:
     assert [srv._sigma(v) for v in (0.3, -0.25, -4.0)] == [0.0, 0.5, 2.0]
 
 
+def test_the_asn_update_of_the_force_perturbation_fades_with_sigma(base) -> None:
+    obs = np.array([0.1, 0.2, 0.05, -0.1], np.float32)
+    nxt = np.array([0.11, 0.25, 0.04, -0.2], np.float32)
+    steps = {}
+    for kind in ("s", "force"):
+        agent = _agent(base, seed=3, trace=0.0, eta_antecedent=0.0, asn_perturbation=kind)
+        agent.act(obs)
+        agent._t["sigma"] = 0.25 * agent.config.sigma_scale  # as the SAM had drawn at σ/4
+        before = agent.fis.params.copy()
+        agent.observe(obs, None, 0.0, nxt, True, False, {"failure": True})
+        steps[kind] = agent.fis.params - before
+    assert np.abs(steps["s"]).max() > 0.0
+    np.testing.assert_allclose(steps["force"], 0.25 * steps["s"], atol=1e-12)
+    with pytest.raises(ValueError, match="asn_perturbation"):
+        GARICConfig(asn_perturbation="sigma")
+
+
+def test_sigma_decays_with_the_steps_balanced_in_a_trial(base) -> None:
+    agent = _agent(base, sam_sigma="value", sigma_scale=2.0, sigma_decay=0.5)
+    obs = np.zeros(4, np.float32)
+    for _ in range(3):
+        agent.act(obs)
+        agent.observe(obs, None, 0.0, obs, False, False, {})
+    assert agent._sigma(-1.0) == pytest.approx(2.0 * 0.5**3)
+    agent.on_episode_start(obs, {})
+    assert agent._sigma(-1.0) == pytest.approx(2.0)
+
+
 def test_without_the_aen_the_internal_reinforcement_is_the_failure_signal(base) -> None:
     agent = _agent(base, use_aen=False)
     obs = np.zeros(4, np.float32)
