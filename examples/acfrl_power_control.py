@@ -298,7 +298,7 @@ def main(argv: list[str] | None = None) -> dict[str, Any]:
     parser.add_argument("--seeds", type=int, default=5)
     parser.add_argument("--rates", default="0.1,0.2,0.3,0.4,0.5,0.6")
     parser.add_argument("--out", type=Path, required=True)
-    parser.add_argument("--steps", type=int, default=600_000, help="training steps a run")
+    parser.add_argument("--steps", type=int, default=1_500_000, help="training steps a run")
     parser.add_argument("--eval-steps", type=int, default=100_000)
     parser.add_argument("--curve-every", type=int, default=10_000)
     parser.add_argument("--rulebase", default=rulebase_path("power_control_actor"))

@@ -1,6 +1,6 @@
 # yaml-language-server: $schema=../schema/rulebase.schema.json
 # Tuned by examples/acfrl_power_control.py: ACFRL (default ACFRLConfig, seed 0) trained
-# 600000 steps on fuzzyrl/PowerControl-v0 with arrival_rate=0.1 (other env
+# 1500000 steps on fuzzyrl/PowerControl-v0 with arrival_rate=0.1 (other env
 # arguments at their defaults) from the shipped power_control_actor.yaml;
 # p1..p6 are learned, the labels are the shipped ones.
 #
@@ -38,12 +38,12 @@ outputs:
     range: [0, 10]              # transmit power (the env's action box)
     default: 0                  # no rule fires at an empty buffer
     terms:                      # the learned parameters of the actor
-      p1: constant 1.0047107790240588
-      p2: constant 2.931263101913051
-      p3: constant -1.6617229273935918
-      p4: constant 1.009651491621045
-      p5: constant 3.5077929668159653
-      p6: constant 2.365643556019583
+      p1: constant 0.9986646816114713
+      p2: constant 2.880038230639711
+      p3: constant -0.8100741548067798
+      p4: constant 0.9732966411757807
+      p5: constant 3.899988153524614
+      p6: constant 3.6579814453011625
 operators:
   conjunction: product
   defuzzifier: wavg             # power = sum_k w_k p_k / sum_k w_k
