@@ -168,6 +168,16 @@ def area(grid: np.ndarray, m: np.ndarray) -> float:
     return float(np.sum(0.5 * np.diff(grid) * (m[:-1] + m[1:])))
 
 
+def maximum_is_a_rounding_tie(m: np.ndarray) -> bool:
+    """True where points within rounding (1e-12) of the maximum are not all exactly equal to it.
+
+    scikit-fuzzy's MOM/SOM/LOM take the points equal to the maximum exactly; ours take those
+    within 1e-12 of it (a plateau computed along two routes is one plateau), so such sets differ.
+    """
+    mx = m.max()
+    return bool(((m >= mx - 1e-12 * max(mx, 1.0)) != (m == mx)).any())
+
+
 def skfuzzy_bisector_is_wrong(grid: np.ndarray, m: np.ndarray) -> bool:
     """True where scikit-fuzzy's bisector cell follows a zero cell (see the module docstring)."""
     seg = 0.5 * np.diff(grid) * (m[:-1] + m[1:])
@@ -191,6 +201,8 @@ def test_grid_defuzzifiers_match_scikit_fuzzy_defuzz(rb: RuleBase, seed: int):
         if area(grid, m) < 1e-9 * (hi - lo):
             continue  # scikit-fuzzy divides by max(area, machine epsilon)
         if method == "bisector" and skfuzzy_bisector_is_wrong(grid, m):
+            continue
+        if method in ("mom", "som", "lom") and maximum_is_a_rounding_tie(m):
             continue
         expected = fuzz.defuzz(grid, m, method)
         assert ev.outputs[b, 0] == pytest.approx(expected, abs=1e-9 * (hi - lo)), (b, method)
