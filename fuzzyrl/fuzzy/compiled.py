@@ -400,7 +400,8 @@ class _Output:
                 Pr = np.take(P, local, axis=-2)
                 _, _, dP = b.family.cut_mid(Pr, ws[:, sel], self.lo, self.hi)
             else:
-                dP = _centre_jacobian(b, P)[local][None, :, :]
+                # weighted-average consequents are constants/singletons (validate): ∂z/∂v = 1
+                dP = np.ones((1, len(local), 1))
             contrib = g_z[:, sel, None] * dP  # [B, R_sel, p]
             d_theta[:, b.param_slice] += np.einsum("brk,rt->btk", contrib, onehot).reshape(B, -1)
         return y, fired, dy_dw, dy_dx
@@ -466,27 +467,6 @@ class _Output:
                 len(ws), -1
             )
         return y, fired, dy_dw, dy_dx
-
-
-def _centre_jacobian(block: _Block, P: Array) -> Array:
-    """∂centre/∂params of each term of a block, [n, p]."""
-    J = np.zeros((block.n, block.p))
-    shape = block.family.shape
-    if shape in ("triangle", "singleton", "constant"):
-        J[:, 1 if shape == "triangle" else 0] = 1.0
-    elif shape == "trapezoid":
-        J[:, 1] = J[:, 2] = 0.5
-    elif shape in ("gaussian",):
-        J[:, 0] = 1.0
-    elif shape in ("bell",):
-        J[:, 2] = 1.0
-    elif shape == "sigmoid":
-        J[:, 1] = 1.0
-    elif shape == "rshoulder":
-        J[:, 1] = 1.0
-    elif shape == "lshoulder":
-        J[:, 0] = 1.0
-    return J
 
 
 _HEDGE_POWER = {"very": 2.0, "somewhat": 0.5}
