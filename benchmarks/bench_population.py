@@ -55,7 +55,7 @@ from fuzzyrl.agents.fql import FQL, FQLConfig, FQLPopulation
 from fuzzyrl.agents.garic import GARIC, GARICConfig, detune
 from fuzzyrl.agents.garic_population import GARICPopulation
 from fuzzyrl.agents.prl import PerceptionQ, PerceptionQPopulation, PRLConfig
-from fuzzyrl.train.loop import run
+from fuzzyrl.train.loop import learn, run
 
 TOL = 1e-9
 
@@ -210,7 +210,7 @@ def bench(name: str, n_agents: int, steps: int, rounds: int) -> dict[str, Any]:
     def population(make_envs: Callable[[], Any]) -> Callable[[], Callable[[], Any]]:
         def prepare() -> Callable[[], Any]:
             pop, batch = pop_cls(rb, *spaces, seeds=seeds, config=config), make_envs()
-            return lambda: (pop, pop.learn(batch, total_steps=steps, progress_bar=False))
+            return lambda: (pop, learn(pop, batch, total_steps=steps, progress_bar=False))
 
         return prepare
 

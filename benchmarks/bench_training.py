@@ -28,14 +28,14 @@ import numpy as np
 import envs  # noqa: F401 - registers the fuzzyrl/* ids
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents import GARIC, GARICConfig
-from fuzzyrl.agents.base import Agent
+from fuzzyrl.agents.base import RulebaseLearner
 from fuzzyrl.train.experiment import load_experiment
 from fuzzyrl.train.loop import run
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "garic_cartpole.yaml"
 
 
-class RandomPolicy(Agent):
+class RandomPolicy(RulebaseLearner):
     """Uniform forces; learns nothing (the loop's and env's own cost)."""
 
     name = "random"

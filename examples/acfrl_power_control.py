@@ -57,6 +57,7 @@ from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents.acfrl import ACFRL, ACFRLConfig
 from fuzzyrl.fuzzy.model import RuleBase
 from fuzzyrl.train.callbacks import Callback
+from fuzzyrl.train.loop import learn
 
 Array = np.ndarray
 
@@ -151,7 +152,7 @@ def train_one(
     curve = ExactCostCurve(model, every)
     curve.steps.append(0)
     curve.costs.append(model.policy_cost(actor_table(agent, model)))
-    agent.learn(env, total_steps=steps, progress_bar=False, callback=curve)
+    learn(agent, env, total_steps=steps, progress_bar=False, callback=curve)
     table = actor_table(agent, model)
     sim = simulate_average_cost(
         PowerControlEnv(arrival_rate=rate),

@@ -34,6 +34,7 @@ from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents.discretize import UniformDiscretizer
 from fuzzyrl.agents.fql import FQL, FQLConfig
 from fuzzyrl.agents.tabular_q import QLearning, TabularConfig
+from fuzzyrl.train.loop import learn
 
 THRESHOLD = 475.0
 WINDOW = 100
@@ -82,7 +83,7 @@ def run_fql(seed: int, episodes: int, out: Path) -> Threshold:
         config=FQL_CONFIG,
     )
     stop = Threshold()
-    agent.learn(env, total_episodes=episodes, progress_bar=False, callback=stop)
+    learn(agent, env, total_episodes=episodes, progress_bar=False, callback=stop)
     (out / "rulebases").mkdir(parents=True, exist_ok=True)
     agent.rulebase().dump(str(out / "rulebases" / f"fql_seed{seed}.yaml"))
     return stop
@@ -93,7 +94,7 @@ def run_tabular(seed: int, episodes: int, out: Path) -> Threshold:
     grid = UniformDiscretizer(TABULAR_LOW, TABULAR_HIGH, TABULAR_BINS)
     agent = QLearning(None, 2, seed=seed, config=TABULAR_CONFIG, discretizer=grid)
     stop = Threshold()
-    agent.learn(env, total_episodes=episodes, callback=stop)
+    learn(agent, env, total_episodes=episodes, callback=stop)
     return stop
 
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 from typing import Any
 
 from fuzzyrl.agents.acfrl import ACFRL
-from fuzzyrl.agents.base import Agent, AgentConfig, ConfigError
+from fuzzyrl.agents.base import ConfigError, Learner, LearnerConfig, RulebaseLearner
 from fuzzyrl.agents.coevolutionary_prl import CoevolutionaryPRLTeam
 from fuzzyrl.agents.fql import FQL, FQLPopulation
 from fuzzyrl.agents.garic import GARIC, GARICConfig
@@ -29,12 +29,12 @@ from fuzzyrl.agents.population import Population
 from fuzzyrl.agents.tileworld_agents import MACFRLTeam
 
 #: registry name → agent class.
-AGENTS: dict[str, type[Agent]] = {}
+AGENTS: dict[str, type[Learner]] = {}
 #: registry name of a learner → its population class.
 POPULATIONS: dict[str, type[Population]] = {}
 
 
-def register_agent(cls: type[Agent]) -> type[Agent]:
+def register_agent(cls: type[Learner]) -> type[Learner]:
     """Add an agent class to the registry under its ``name`` (usable as a class decorator)."""
     if not cls.name:
         raise ValueError(f"{cls.__name__} has no registry name")
@@ -50,7 +50,7 @@ def register_population(cls: type[Population]) -> type[Population]:
     return cls
 
 
-def agent_class(name: str) -> type[Agent]:
+def agent_class(name: str) -> type[Learner]:
     """The agent class registered as ``name``; KeyError (with the nearest name) otherwise."""
     return _lookup(AGENTS, name, "unknown agent")
 
@@ -84,8 +84,9 @@ __all__ = [
     "FQL",
     "GARIC",
     "POPULATIONS",
-    "Agent",
-    "AgentConfig",
+    "Learner",
+    "LearnerConfig",
+    "RulebaseLearner",
     "ConfigError",
     "FQLPopulation",
     "GARICConfig",

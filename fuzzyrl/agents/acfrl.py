@@ -9,7 +9,7 @@ actor-critic). Marks: **[paper]** what the sources give;
 negative slot cost); the objective is the average cost per step ``J(θ) = lim E[Σ c_t] / T``.
 
 Actor [paper]
-    A zero-order TSK rulebase (:attr:`Agent.fis`): ``F(x; θ) = Σ_r w_r(x) θ_{k(r)} / Σ_r w_r(x)``
+    A zero-order TSK rulebase (:attr:`fis`): ``F(x; θ) = Σ_r w_r(x) θ_{k(r)} / Σ_r w_r(x)``
     with ``θ`` the constant consequents (one power level a rule for the power-control actor) and
     ``w_r`` the rule strengths (product inference). ``∂F/∂θ_k = Σ_{r: k(r)=k} ŵ_r``, the
     normalised strengths of the rules concluding ``θ_k``. Where no rule fires, ``F`` is the output
@@ -98,7 +98,7 @@ from typing import Any
 
 import numpy as np
 
-from fuzzyrl.agents.base import Agent, AgentConfig
+from fuzzyrl.agents.base import LearnerConfig, RulebaseLearner
 from fuzzyrl.fuzzy.model import RuleBase
 
 Array = np.ndarray
@@ -108,7 +108,7 @@ _MEMO_SIZE = 65_536
 
 
 @dataclasses.dataclass
-class ACFRLConfig(AgentConfig):
+class ACFRLConfig(LearnerConfig):
     """ACFRL's hyper-parameters (all [ours]: the sources publish none of them)."""
 
     sigma0: float = 1.0  #: initial exploration σ_0, in action units [ours]
@@ -201,7 +201,7 @@ class _State:
     values: list[float]
 
 
-class ACFRL(Agent):
+class ACFRL(RulebaseLearner):
     """Actor-critic fuzzy RL: a TSK actor, a Gaussian policy, an average-cost TD critic."""
 
     name = "acfrl"
@@ -248,7 +248,7 @@ class ACFRL(Agent):
 
         ACFRL learns the consequents only, so ``∇_θ F(x) = ŵ(x) @ D`` (D: rule → consequent) and
         the features do not change during training: both are memoised by input (the memo is
-        emptied when the input labels in :attr:`Agent.fis` change, and when it holds
+        emptied when the input labels in :attr:`fis` change, and when it holds
         ``_MEMO_SIZE`` inputs).
         """
         fis = self.fis

@@ -69,7 +69,7 @@ from typing import Any, ClassVar
 import numpy as np
 from gymnasium import spaces
 
-from fuzzyrl.agents.base import Agent, AgentConfig
+from fuzzyrl.agents.base import LearnerConfig, RulebaseLearner
 from fuzzyrl.agents.exploration import ExplorationConfig, UniformStream
 from fuzzyrl.agents.population import MemberStreams, Population, Transition
 from fuzzyrl.fuzzy.model import Consequent, RuleBase
@@ -84,7 +84,7 @@ _BLOCK = 1024
 
 
 @dataclass
-class FQLConfig(ExplorationConfig, AgentConfig):
+class FQLConfig(ExplorationConfig, LearnerConfig):
     """Hyper-parameters of FQL (Jouffe 1998 does not fix them for these tasks: all are ours).
 
     The exploration fields (:class:`~fuzzyrl.agents.exploration.ExplorationConfig`) apply to
@@ -101,7 +101,7 @@ class FQLConfig(ExplorationConfig, AgentConfig):
     q_init: float = 0.0
 
 
-class FQL(Agent):
+class FQL(RulebaseLearner):
     """Jouffe's fuzzy Q-learning (see the module docstring for the equations).
 
     Attributes
@@ -115,7 +115,7 @@ class FQL(Agent):
     """
 
     name: ClassVar[str] = "fql"
-    config_class: ClassVar[type[AgentConfig]] = FQLConfig
+    config_class: ClassVar[type[LearnerConfig]] = FQLConfig
     config: FQLConfig
 
     def _setup(self) -> None:
@@ -281,16 +281,16 @@ class FQLPopulation(Population[FQL]):
 
     One engine call a step: a transition's update needs the strengths of the next states, and
     where episodes restart the next step needs those of the new start states too. So
-    :meth:`_observe` only keeps the transition, and its update is made (:meth:`_update`) by
-    whichever comes next — :meth:`_start`, with one ``fis.strengths`` call on the next states
-    and the start states stacked, or :meth:`_act`, :meth:`_sync` — before anything reads ``q``
+    :meth:`observe` only keeps the transition, and its update is made (:meth:`_update`) by
+    whichever comes next — :meth:`start`, with one ``fis.strengths`` call on the next states
+    and the start states stacked, or :meth:`act`, :meth:`sync` — before anything reads ``q``
     or clears a trace: the same numbers, one call fewer on the steps where episodes end.
     """
 
-    member_class: ClassVar[type[Agent]] = FQL
+    member_class: ClassVar[type[RulebaseLearner]] = FQL
     shared_parameters: ClassVar[bool] = True
 
-    def _begin(self) -> None:
+    def begin(self) -> None:
         m = self.members[0]
         # [B, R, J] -> a C-contiguous [J, B, R] (its reshape(J, -1) must be a view)
         self.q = np.ascontiguousarray(np.stack([a.q for a in self.batch]).transpose(2, 0, 1))
@@ -302,17 +302,17 @@ class FQLPopulation(Population[FQL]):
         self._step: tuple[Array, Array, Array, Array, Array, Array] | None = None
         self._pending: Transition | None = None  # observed, its update not yet made
 
-    def _finish(self) -> None:
-        self._sync(np.arange(len(self.batch)))
+    def finish(self) -> None:
+        self.sync(np.arange(len(self.batch)))
 
-    def _sync(self, rows: Array) -> None:
+    def sync(self, rows: Array) -> None:
         self._update()
         for r in rows:
             self.batch[r].q[:] = self.q[:, r].T
             self.batch[r].e[:] = self.e[:, r].T
         self.streams.write_back(rows)
 
-    def _keep(self, rows: Array) -> bool:
+    def keep(self, rows: Array) -> bool:
         self._update()
         # C-contiguous copies (a[:, rows] need not be; e.reshape(-1) must be a view)
         self.q, self.e = (np.ascontiguousarray(a[:, rows]) for a in (self.q, self.e))
@@ -329,14 +329,14 @@ class FQLPopulation(Population[FQL]):
         total = np.bincount(owner, weights=strength, minlength=len(w))
         return flat, owner, strength / total[owner], np.bincount(owner, minlength=len(w))
 
-    def _start(self, rows: Array, X: Array) -> None:
+    def start(self, rows: Array, X: Array) -> None:
         if self._pending is None:
             self.w[rows] = self.fis.strengths(X)
         else:
             self.w[rows] = self._update(X)
         self.e[:, rows] = 0.0
 
-    def _act(self, X: Array) -> Array:
+    def act(self, X: Array) -> Array:
         self._update()
         B, J = len(self.w), len(self.candidates)
         flat, owner, phi, counts = self._firing(self.w)
@@ -358,7 +358,7 @@ class FQLPopulation(Population[FQL]):
         a[counts == 0] = m._default  # (bincount of no rows is an integer array)
         return np.minimum(np.maximum(a[:, None], space.low), space.high).astype(space.dtype)
 
-    def _observe(self, t: Transition) -> None:
+    def observe(self, t: Transition) -> None:
         self._pending = t
 
     def _update(self, X_start: Array | None = None) -> Array | None:
@@ -386,7 +386,7 @@ class FQLPopulation(Population[FQL]):
         self.q[:, rows] += (cfg.learning_rate * delta[rows])[:, None] * self.e[:, rows]
         return None if X_start is None else w_all[B:]
 
-    def _end(self, rows: Array) -> None:
+    def end(self, rows: Array) -> None:
         for r in rows:
             self.batch[r].explorer.end_episode()
             self.levels[r] = self.batch[r].explorer.level

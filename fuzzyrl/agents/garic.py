@@ -6,7 +6,7 @@ tutorial (seed ``001``). GARIC learns from a failure signal only: r = −1 on fa
 Marks: **[paper]** what the sources give; **[ours]** every choice they leave open.
 
 Action Selection Network (ASN)
-    The compiled rulebase (:attr:`Agent.fis`): memberships of triangular labels, rule strengths
+    The compiled rulebase (:attr:`fis`): memberships of triangular labels, rule strengths
     by softmin ``w = Σ μ_i e^{-k μ_i} / Σ e^{-k μ_i}`` [paper], consequent values by the local mean
     of maximum ``z_r = c_C + ½ (s_R − s_L)(1 − w_r)`` [paper] and ``F = Σ w_r z_r / Σ w_r``
     [paper]. Any conjunction and defuzzifier with analytic gradients work (``min`` is the
@@ -131,7 +131,7 @@ from typing import Any
 
 import numpy as np
 
-from fuzzyrl.agents.base import Agent, AgentConfig
+from fuzzyrl.agents.base import LearnerConfig, RulebaseLearner
 from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.fuzzy.model import RuleBase
 
@@ -143,7 +143,7 @@ _CENTRE_SPREAD = np.array([[2.0, 1.0, 1.0], [1.0, 1.0, 1.0], [1.0, 1.0, 2.0]])
 
 
 @dataclasses.dataclass
-class GARICConfig(AgentConfig):
+class GARICConfig(LearnerConfig):
     """GARIC's hyper-parameters.
 
     The sources publish none of the numbers: every default is [ours], chosen on the cart-pole
@@ -213,7 +213,7 @@ class GARICConfig(AgentConfig):
             raise ValueError(f"hidden must be at least 1, got {self.hidden}")
 
 
-class GARIC(Agent):
+class GARIC(RulebaseLearner):
     """GARIC: fuzzy actor (ASN) tuned by a neural critic (AEN) through a stochastic modifier."""
 
     name = "garic"

@@ -22,7 +22,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from fuzzyrl.agents.base import Agent
+from fuzzyrl.agents.base import RulebaseLearner
 from fuzzyrl.agents.garic import _CENTRE_SPREAD, GARIC, _TriangleLMOMKernel
 from fuzzyrl.agents.population import MemberDraws, Population, Transition
 
@@ -34,9 +34,9 @@ __all__ = ["GARICPopulation"]
 class GARICPopulation(Population[GARIC]):
     """``n_agents`` GARIC learners trained together (see the module docstring)."""
 
-    member_class: ClassVar[type[Agent]] = GARIC
+    member_class: ClassVar[type[RulebaseLearner]] = GARIC
 
-    def _begin(self) -> None:
+    def begin(self) -> None:
         B, m = self.n_agents, self.members[0]
         self.P = np.stack([a.fis.params for a in self.members])
         self.aen_a = np.stack([a.aen_a for a in self.members])
@@ -60,14 +60,14 @@ class GARICPopulation(Population[GARIC]):
         self.aen_traces = tuple(np.zeros_like(x) for x in (self.aen_b, self.aen_c, self.aen_a))
         self.stats = np.zeros((3, B))  # steps, Σ r̂, Σ σ of the current episode
 
-    def _finish(self) -> None:
+    def finish(self) -> None:
         for i, a in enumerate(self.members):
             a.fis.params[:] = self.P[i]
             a.aen_a[...] = self.aen_a[i]
             a.aen_b[...] = self.aen_b[i]
             a.aen_c[...] = self.aen_c[i]
 
-    def _start(self, rows: Array, X: Array) -> None:
+    def start(self, rows: Array, X: Array) -> None:
         for x in (self.r_hat, self.s, self.trace, *self.aen_traces):
             x[rows] = 0.0
         self.decay[rows] = 1.0
@@ -103,7 +103,7 @@ class GARICPopulation(Population[GARIC]):
         Y = 1.0 / (1.0 + np.exp(-np.einsum("bhn,bn->bh", self.aen_a, U)))
         return Y, np.einsum("bn,bn->b", self.aen_b, U) + np.einsum("bh,bh->b", self.aen_c, Y)
 
-    def _act(self, X: Array) -> Array:
+    def act(self, X: Array) -> Array:
         if self._kernel is not None:
             F, dF, features = self._kernel(self.P, X)
         else:
@@ -121,7 +121,7 @@ class GARICPopulation(Population[GARIC]):
         self._t = (U, Y, V, F_applied, dF, sigma)
         return np.minimum(np.maximum(F_applied[:, None], self._lo), self._hi).astype(self._dtype)
 
-    def _observe(self, t: Transition) -> None:
+    def observe(self, t: Transition) -> None:
         cfg = self.config
         U, Y, V, F, dF, sigma = self._t
         r = np.where(t.failure, -1.0, 0.0)
@@ -184,10 +184,10 @@ class GARICPopulation(Population[GARIC]):
             else:
                 self.P[rows, sl] += (gain[:, None] * group.rate) * dF[:, sl]
 
-    def _end(self, rows: Array) -> None:
+    def end(self, rows: Array) -> None:
         self.prev_v[rows] = self.prev_F[rows] = np.nan
 
-    def _metrics(self, i: int) -> dict[str, float]:
+    def metrics(self, i: int) -> dict[str, float]:
         n, r_hat, sigma = self.stats[:, i]
         n = max(n, 1.0)
         return {"mean_r_hat": float(r_hat / n), "mean_sigma": float(sigma / n)}

@@ -16,7 +16,7 @@ The society
     Every member has the GARIC hyper-parameters of the config (one learning setting for all
     [ours]) and its own RNG, seeded from ``(seed, k)`` [ours].
 
-Agent values [paper]
+RulebaseLearner values [paper]
     Rule i of agent k has a value ``fq_ik`` (initially ``fq_init`` = 0 [ours]: r ≤ 0, so 0 is
     optimistic and an untried agent is worth trying). ``FQ_k(x) = Σ_i fq_ik α_ik(x) / Σ_i α_ik(x)``,
     α_ik the rule strengths of agent k (0 when no rule of k fires [ours]).
@@ -92,7 +92,7 @@ from typing import Any
 import numpy as np
 from gymnasium import spaces
 
-from fuzzyrl.agents.base import Agent, AgentConfig
+from fuzzyrl.agents.base import LearnerConfig, RulebaseLearner
 from fuzzyrl.agents.garic import GARIC, GARICConfig, detune
 from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.fuzzy.model import RuleBase, Variable
@@ -143,7 +143,7 @@ class _Structure:
     fq: Array  #: [n_members, n_rules]; row j is member ``members[j]``'s fq values
 
 
-class GARICQ(Agent):
+class GARICQ(RulebaseLearner):
     """GARIC-Q: a society of GARIC agents; a Boltzmann draw over their FQ values picks who acts.
 
     Parameters
@@ -151,7 +151,7 @@ class GARICQ(Agent):
     rulebase
         Member 0's rulebase.
     observation_space, action_space, seed, config
-        As every :class:`~fuzzyrl.agents.base.Agent` (config: :class:`GARICQConfig`).
+        As every :class:`~fuzzyrl.agents.base.RulebaseLearner` (config: :class:`GARICQConfig`).
     society
         The other members' rulebases (heterogeneous societies); without it, ``config.agents − 1``
         perturbations of ``rulebase``. Members pick their inputs from the observation by name
@@ -168,7 +168,7 @@ class GARICQ(Agent):
         observation_space: spaces.Space,
         action_space: spaces.Space,
         seed: int = 0,
-        config: AgentConfig | None = None,
+        config: LearnerConfig | None = None,
         society: Sequence[RuleBase] | None = None,
     ) -> None:
         self._society_arg = None if society is None else list(society)
@@ -223,7 +223,7 @@ class GARICQ(Agent):
         return len(self.members)
 
     def fq(self, k: int) -> Array:
-        """Agent k's rule values fq_ik (a view: writing it changes the agent)."""
+        """RulebaseLearner k's rule values fq_ik (a view: writing it changes the agent)."""
         i, j = self._slot[k]
         return self._groups[i].fq[j]
 
@@ -259,7 +259,7 @@ class GARICQ(Agent):
         return FQ
 
     def _alpha_of(self, alpha: Sequence[Array], k: int) -> Array:
-        """Agent k's rule strengths out of :meth:`strengths`'s matrices."""
+        """RulebaseLearner k's rule strengths out of :meth:`strengths`'s matrices."""
         i, j = self._slot[k]
         return alpha[i][j]
 

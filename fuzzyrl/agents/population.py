@@ -11,8 +11,8 @@ learner's own class, constructed as usual, so its initial parameters and its ran
 the single agent's) and its results are those of ``member.learn(envs[i], total_steps)`` run on
 its own: the same episode resets (:func:`fuzzyrl.train.loop.episode_seed` of its seed and
 episode number), the same random numbers in the same order from its own ``rng``, the same
-updates. :meth:`Population.learn` takes :meth:`Agent.learn
-<fuzzyrl.agents.base.Agent.learn>`'s budgets (steps and/or episodes, a member's own), its
+updates. :meth:`Population.learn` takes :meth:`RulebaseLearner.learn
+<fuzzyrl.agents.base.RulebaseLearner.learn>`'s budgets (steps and/or episodes, a member's own), its
 callbacks (one a member, or shared; each sees its member as the single run would) and its
 progress bar. What is batched is the arithmetic: every step, one inference-engine call evaluates all
 members' states (with one parameter row a member, ``params=[B, n_params]``, when the learner
@@ -52,14 +52,14 @@ from typing import Any, ClassVar, Generic, TypeVar
 import numpy as np
 from gymnasium import spaces
 
-from fuzzyrl.agents.base import Agent, AgentConfig
+from fuzzyrl.agents.base import LearnerConfig, RulebaseLearner
 from fuzzyrl.agents.exploration import UniformStream, boltzmann, epsilon_greedy
 from fuzzyrl.fuzzy.model import RuleBase
 from fuzzyrl.train.callbacks import Callback, as_callbacks
 from fuzzyrl.train.loop import EpisodeRecord, LoopState, episode_seed, make_progress_bar
 
 Array = np.ndarray
-M = TypeVar("M", bound=Agent)
+M = TypeVar("M", bound=RulebaseLearner)
 
 __all__ = ["MemberDraws", "MemberStreams", "Population", "Transition", "select"]
 
@@ -215,14 +215,14 @@ class Population(ABC, Generic[M]):
 
     Attributes
     ----------
-    members : list of Agent
+    members : list of RulebaseLearner
         The members, single agents of :attr:`member_class`; up to date after :meth:`learn`.
-    batch : list of Agent
+    batch : list of RulebaseLearner
         During :meth:`learn`, the members whose rows the hooks compute, row ``r`` member
-        ``batch[r]``: all of them, unless the learner drops finished ones (:meth:`_keep`).
+        ``batch[r]``: all of them, unless the learner drops finished ones (:meth:`keep`).
     """
 
-    member_class: ClassVar[type[Agent]]
+    member_class: ClassVar[type[RulebaseLearner]]
     #: every member evaluates the first member's rulebase (its parameters too), so the members'
     #: rulebases must be equal, not just alike in structure.
     shared_parameters: ClassVar[bool] = False
@@ -234,7 +234,7 @@ class Population(ABC, Generic[M]):
         action_space: spaces.Space,
         n_agents: int | None = None,
         seed: int = 0,
-        config: AgentConfig | None = None,
+        config: LearnerConfig | None = None,
         seeds: Sequence[int] | None = None,
     ) -> None:
         if seeds is None:
@@ -276,38 +276,38 @@ class Population(ABC, Generic[M]):
 
     # -- the batched learner (one method a hook of the single agent) ------------------------------
     @abstractmethod
-    def _begin(self) -> None:
+    def begin(self) -> None:
         """Stack the members' learned arrays for training."""
 
     @abstractmethod
-    def _finish(self) -> None:
+    def finish(self) -> None:
         """Write the stacked arrays back into the members."""
 
     @abstractmethod
-    def _start(self, rows: Array, X: Array) -> None:
+    def start(self, rows: Array, X: Array) -> None:
         """Episodes begin for the members ``rows`` in states ``X[len(rows), n_inputs]``."""
 
     @abstractmethod
-    def _act(self, X: Array) -> Array:
+    def act(self, X: Array) -> Array:
         """Every member's action (with exploration) in its state ``X[B, n_inputs]``, a row each."""
 
     @abstractmethod
-    def _observe(self, t: Transition) -> None:
+    def observe(self, t: Transition) -> None:
         """Every member learns from its transition."""
 
-    def _end(self, rows: Array) -> None:  # noqa: B027 - optional hook
+    def end(self, rows: Array) -> None:  # noqa: B027 - optional hook
         """The episodes of the members ``rows`` ended."""
 
-    def _metrics(self, i: int) -> dict[str, float]:
-        """Member ``i``'s :meth:`~fuzzyrl.agents.base.Agent.episode_metrics` (episode ended)."""
+    def metrics(self, i: int) -> dict[str, float]:
+        """Member ``i``'s :meth:`~fuzzyrl.agents.base.Learner.episode_metrics` (episode ended)."""
         return {}
 
-    def _sync(self, rows: Array) -> None:
+    def sync(self, rows: Array) -> None:
         """Write the stacked state of the rows ``rows`` into their members (by default: of
-        all, by :meth:`_finish`; a learner may write just the rows asked for)."""
-        self._finish()
+        all, by :meth:`finish`; a learner may write just the rows asked for)."""
+        self.finish()
 
-    def _keep(self, rows: Array) -> bool:
+    def keep(self, rows: Array) -> bool:
         """Keep only the rows ``rows`` in the batch (the others' members have finished and are
         written back); True if the learner did. By default it does not, and the finished rows
         are computed on to the end of :meth:`learn` (their results unused)."""
@@ -343,7 +343,7 @@ class Population(ABC, Generic[M]):
         progress_bar
             A tqdm bar over the steps (without ``total_steps``: over all members' episodes).
         callback
-            As :meth:`Agent.learn <fuzzyrl.agents.base.Agent.learn>`'s — one callback or a list
+            As :func:`fuzzyrl.train.loop.learn`'s — one callback or a list
             — called for every member (``state.agent`` is the member, ``state.env`` its env or
             the vector env); or a list of ``n_agents`` lists, member ``i``'s callbacks the
             ``i``-th (stateful ones — a :class:`~fuzzyrl.train.callbacks.CSVLogger`, a
@@ -355,10 +355,10 @@ class Population(ABC, Generic[M]):
         Members finish at different steps when a budget of episodes or a callback stops them.
         A finished member is kept aside as a checkpoint keeps an agent (its arrays and scalars,
         its generator's state, its counters: :class:`_Kept`) and put back at the end. Its row
-        leaves the batch where the learner can drop rows (:meth:`_keep`; FQL) and the envs are
+        leaves the batch where the learner can drop rows (:meth:`keep`; FQL) and the envs are
         single ones; otherwise the batch computes it on, with its env, until the last member
         is done — which, as the member is put back, changes nothing of it. Before a member's
-        callbacks run, its state is written into it (:meth:`_sync`), so that they see (and
+        callbacks run, its state is written into it (:meth:`sync`), so that they see (and
         save) what the single agent would be at that episode's end.
         """
         if total_steps is None and total_episodes is None:
@@ -395,20 +395,20 @@ class Population(ABC, Generic[M]):
                 return records
             live = np.arange(B)  # the members in the batch, one a row
             self.batch = list(self.members)
-            self._begin()
+            self.begin()
             begun = True
             obs = driver.reset(live, self._episode_seeds(live))
             X = self.inputs(obs)
-            self._start(live, X)
+            self.start(live, X)
             ret = np.zeros(B)
             length = np.zeros(B, dtype=np.int64)
             while True:
-                obs, rewards, terminated, truncated, failure = driver.step(self._act(X))
+                obs, rewards, terminated, truncated, failure = driver.step(self.act(X))
                 step += 1
                 ret += rewards
                 length += 1
                 X_next = self.inputs(obs)
-                self._observe(Transition(X, rewards, X_next, terminated, failure))
+                self.observe(Transition(X, rewards, X_next, terminated, failure))
                 gone = finished[live]  # rows of finished members still computed
                 stop = np.zeros(len(live), dtype=bool)  # rows whose members finish now
                 for r in (stepping[live] & ~gone).nonzero()[0] if stepping.any() else ():
@@ -426,7 +426,7 @@ class Population(ABC, Generic[M]):
                 cut = stop & ~done & ~gone  # episodes cut by a member's budget or callback
                 ended = (done | cut).nonzero()[0]
                 if len(ended):
-                    self._end(ended)
+                    self.end(ended)
                 mine = ended[~gone[ended]]  # the rows whose episodes count
                 for r in mine:
                     i, m = live[r], self.batch[r]
@@ -440,7 +440,7 @@ class Population(ABC, Generic[M]):
                             truncated=bool(truncated[r] or cut[r]),
                             failure=bool(failure[r]),
                             budget=bool(cut[r]),
-                            extra=self._metrics(r),
+                            extra=self.metrics(r),
                         )
                     )
                     m.num_episodes += 1
@@ -448,7 +448,7 @@ class Population(ABC, Generic[M]):
                         stop[r] = True
                 heard = [r for r in mine if cbs[live[r]] or stop[r]]  # callbacks, or finished
                 if heard:
-                    self._sync(np.array(heard))
+                    self.sync(np.array(heard))
                 for r in heard:
                     i = live[r]
                     self._counters(i, t0, step)
@@ -467,7 +467,7 @@ class Population(ABC, Generic[M]):
                 if finished.all():
                     break
                 keep = ~finished[live]
-                if not keep.all() and driver.can_keep and self._keep(keep.nonzero()[0]):
+                if not keep.all() and driver.can_keep and self.keep(keep.nonzero()[0]):
                     rows = keep.nonzero()[0]
                     driver.keep(rows)
                     live, ret, length, X_next = live[rows], ret[rows], length[rows], X_next[rows]
@@ -477,11 +477,11 @@ class Population(ABC, Generic[M]):
                     X_start = self.inputs(driver.reset(ended, self._episode_seeds(live[ended])))
                     X_next = X_next.copy()  # (the transition keeps its own)
                     X_next[ended] = X_start
-                    self._start(ended, X_start)
+                    self.start(ended, X_start)
                 X = X_next
         finally:
             if begun:
-                self._finish()
+                self.finish()
             for i in range(B):
                 if i in kept:
                     kept[i].restore()
@@ -536,11 +536,11 @@ def _advance(
 
 
 class _Kept:
-    """A finished member's state as a checkpoint keeps it (:meth:`Agent.save
-    <fuzzyrl.agents.base.Agent.save>`: arrays, scalars, generator state, counters), to put
+    """A finished member's state as a checkpoint keeps it (:meth:`RulebaseLearner.save
+    <fuzzyrl.agents.base.RulebaseLearner.save>`: arrays, scalars, generator state, counters), to put
     back after the batch has gone on computing its row."""
 
-    def __init__(self, member: Agent):
+    def __init__(self, member: RulebaseLearner):
         self.member = member
         self.arrays = {k: np.array(v, copy=True) for k, v in member._arrays().items()}
         self.scalars = copy.deepcopy(member._scalars())

@@ -27,7 +27,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from fuzzyrl.agents.base import AgentConfig
+from fuzzyrl.agents.base import LearnerConfig
 from fuzzyrl.agents.exploration import greedy
 from fuzzyrl.agents.prl import PerceptionQ, PRLConfig
 from fuzzyrl.fuzzy.model import RuleBase
@@ -39,7 +39,7 @@ __all__ = ["PerceptionTeam", "TeamConfig", "TeamPolicy"]
 
 
 @dataclass
-class TeamConfig(PRLConfig, AgentConfig):
+class TeamConfig(PRLConfig, LearnerConfig):
     """What every perception team's config has: TD(λ), exploration, and parameter sharing."""
 
     #: one θ a decision shared by the agents (ours, the default) or one an agent.

@@ -2,7 +2,7 @@
 
 The tabular learners (:mod:`~fuzzyrl.agents.tabular_q`, :mod:`~fuzzyrl.agents.td_prediction`,
 :mod:`~fuzzyrl.agents.monte_carlo`) have no rulebase, so they are not
-:class:`~fuzzyrl.agents.base.Agent` subclasses; they speak the same hooks of
+:class:`~fuzzyrl.agents.base.RulebaseLearner` subclasses; they speak the same hooks of
 :mod:`fuzzyrl.train.loop` (``on_episode_start``, ``act``, ``observe``, ``on_episode_end``,
 ``episode_metrics``) and carry the counters and seed it reads, so the one episode loop runs them
 on any Gymnasium env. States are the env's ``Discrete`` observations, or the cells of a

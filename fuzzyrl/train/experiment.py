@@ -40,7 +40,7 @@ Run folder (``out``)::
     summary.json         per seed: episodes, steps, seconds, trials to success, last episode
     learning_curve.png   episode length (or return) per episode, mean ± std over the seeds
     seed_<s>/metrics.csv one row an episode (fuzzyrl.train.loop.EpisodeRecord)
-    seed_<s>/agent.zip   the agent at the end (Agent.load continues it)
+    seed_<s>/agent.zip   the agent at the end (Learner.load continues it)
     seed_<s>/tuned.yaml  the learned rulebase
     seed_<s>/checkpoints/agent_ep<N>.zip, last.zip
 
@@ -540,12 +540,14 @@ def run_population(exp: Experiment, folder: Path, progress_bar: bool = True) -> 
     """Train the experiment's seeds as one population (``n_agents``) into ``folder/seed_<s>``,
     each seed's folder as :func:`run_seed` writes it."""
 
+    from fuzzyrl.train.loop import learn
+
     envs = [exp.make_env() for _ in exp.seeds]
     folders = [Path(folder) / f"seed_{seed}" for seed in exp.seeds]
     try:
         pop = make_population(exp, envs[0])
         start = time.perf_counter()
-        records = pop.learn(
+        records = learn(pop,
             envs,
             total_steps=exp.total_steps,
             total_episodes=exp.total_episodes,
@@ -657,7 +659,7 @@ def evaluate_command(
     import gymnasium as gym
 
     import envs  # noqa: F401 - registers the fuzzyrl/* ids
-    from fuzzyrl.agents.base import Agent
+    from fuzzyrl.agents.base import Learner
     from fuzzyrl.train.loop import evaluate_policy
 
     folder = Path(run_dir)
@@ -668,7 +670,7 @@ def evaluate_command(
     summary = json.loads(summary_path.read_text(encoding="utf-8"))
     env = gym.make(summary["env"], **summary.get("env_kwargs", {}))
     for seed in summary["seeds"]:
-        agent = Agent.load(folder / f"seed_{seed}" / "agent.zip")
+        agent = Learner.load(folder / f"seed_{seed}" / "agent.zip")
         returns, lengths = evaluate_policy(
             agent, env, n_episodes=episodes, max_steps=max_steps, deterministic=deterministic
         )

@@ -1,4 +1,4 @@
-"""The generic episode loop: drives any Gymnasium env with any :class:`~fuzzyrl.agents.base.Agent`.
+"""The generic episode loop: drives any Gymnasium env with any :class:`~fuzzyrl.agents.base.Learner`.
 
 One step::
 
@@ -8,8 +8,8 @@ One step::
 
 An episode ends when the env says ``terminated`` (an end of the MDP: a failure, a goal) or
 ``truncated`` (a time limit: the success horizon of the cart-pole), as Gymnasium defines them;
-the agent is told which, in :meth:`~fuzzyrl.agents.base.Agent.observe` and
-:meth:`~fuzzyrl.agents.base.Agent.on_episode_end`. When the loop's own step budget runs out in
+the agent is told which, in :meth:`~fuzzyrl.agents.base.Learner.observe` and
+:meth:`~fuzzyrl.agents.base.Learner.on_episode_end`. When the loop's own step budget runs out in
 the middle of an episode, that episode is recorded as truncated (``budget`` is True in its
 record) and the agent's ``on_episode_end`` is called with ``truncated=True``.
 
@@ -31,7 +31,7 @@ import numpy as np
 from fuzzyrl.train.callbacks import Callback, as_callbacks
 
 if TYPE_CHECKING:  # pragma: no cover
-    from fuzzyrl.agents.base import Agent
+    from fuzzyrl.agents.base import Learner
 
 #: the progress bar is advanced every this many steps (tqdm's own cost stays negligible).
 _BAR_STRIDE = 500
@@ -75,7 +75,7 @@ class EpisodeRecord:
 class LoopState:
     """What callbacks see: the agent, the env, the records so far and the budget."""
 
-    agent: Agent
+    agent: Learner
     env: Any
     records: list[EpisodeRecord]
     total_steps: int | None
@@ -89,8 +89,28 @@ class LoopState:
         return (self.agent.num_timesteps - self.start_steps) / elapsed if elapsed > 0 else 0.0
 
 
+def learn(
+    learner: Any,
+    env: Any,
+    total_steps: int | None = None,
+    total_episodes: int | None = None,
+    progress_bar: bool = True,
+    callback: Callback | Callable[..., Any] | Iterable[Any] | None = None,
+    description: str | None = None,
+) -> Any:
+    """Train ``learner`` (or a population) on ``env`` for a budget of steps and/or episodes;
+    return the episode records."""
+    from fuzzyrl.agents.population import Population
+
+    if isinstance(learner, Population):
+        return learner.learn(
+            env, total_steps, total_episodes, progress_bar, callback, description
+        )
+    return run(learner, env, total_steps, total_episodes, progress_bar, callback, description)
+
+
 def run(
-    agent: Agent,
+    agent: Learner,
     env: Any,
     total_steps: int | None = None,
     total_episodes: int | None = None,
@@ -147,7 +167,7 @@ def run(
 
 
 def _episode(
-    agent: Agent,
+    agent: Learner,
     env: Any,
     state: LoopState,
     cbs: list[Callback],
@@ -213,7 +233,7 @@ def make_progress_bar(
 
 
 def evaluate_policy(
-    agent: Agent,
+    agent: Learner,
     env: Any,
     n_episodes: int = 1,
     max_steps: int | None = None,

@@ -14,6 +14,7 @@ from envs.power_control import (
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents import agent_class
 from fuzzyrl.agents.acfrl import ACFRL, ACFRLConfig, TriangleGrid
+from fuzzyrl.train.loop import learn
 
 
 def make_agent(rate: float, seed: int = 0, rulebase: str = "power_control_actor") -> tuple:
@@ -87,11 +88,11 @@ def test_step_sizes_are_two_timescale():
 
 def test_save_load_continues_exactly(tmp_path):
     agent, env = make_agent(0.4, seed=3)
-    agent.learn(env, total_steps=12_000, progress_bar=False)  # the actor starts at 10 000
+    learn(agent, env, total_steps=12_000, progress_bar=False)  # the actor starts at 10 000
     agent.save(tmp_path / "acfrl.zip")
     loaded = ACFRL.load(tmp_path / "acfrl.zip")
     for a in (agent, loaded):
-        a.learn(PowerControlEnv(arrival_rate=0.4), total_steps=2_000, progress_bar=False)
+        learn(a, PowerControlEnv(arrival_rate=0.4), total_steps=2_000, progress_bar=False)
     np.testing.assert_array_equal(agent.fis.params, loaded.fis.params)
     np.testing.assert_array_equal(agent.critic_weights, loaded.critic_weights)
     np.testing.assert_array_equal(agent.actor_average, loaded.actor_average)
@@ -159,7 +160,7 @@ def test_critic_differential_value_converges():
     scale = pi @ np.abs(h_exact)  # the typical differential value, ≈ 8.9
     changes, h = [], None
     for _ in range(10):
-        agent.learn(env, total_steps=10_000, progress_bar=False)
+        learn(agent, env, total_steps=10_000, progress_bar=False)
         previous, h = h, agent.differential_value(X)
         h -= h[0]  # h is defined up to a constant: relative to the empty buffer
         if previous is not None:
@@ -188,7 +189,7 @@ def test_acfrl_beats_the_best_constant_power():
             config=config,
         )
         start = exact_cost(agent, model)
-        agent.learn(env, total_steps=40_000, progress_bar=False)
+        learn(agent, env, total_steps=40_000, progress_bar=False)
         learned.append(exact_cost(agent, model))
     assert start > 1.1 * constant
     assert max(learned) < constant

@@ -8,7 +8,7 @@ import pytest
 
 import envs  # noqa: F401  (registers fuzzyrl/FuzzyNavigation-v0)
 from fuzzyrl.agents.fq_constraints import FQConstraints, FQConstraintsConfig
-from fuzzyrl.train.loop import episode_seed
+from fuzzyrl.train.loop import episode_seed, learn
 
 
 def greedy_test(agent, env, episodes):
@@ -42,7 +42,7 @@ def trained():
         env = gym.make("fuzzyrl/FuzzyNavigation-v0", load=load)
         n_s, n_a = env.observation_space.n, env.action_space.n
         agent = FQConstraints(n_s, n_a, seed=0, config=FQConstraintsConfig(use_constraint=use))
-        agent.learn(env, total_episodes=600)
+        learn(agent, env, total_episodes=600)
         out[use, load] = env, agent
     return out
 

@@ -10,7 +10,7 @@ import envs  # noqa: F401 - registers the fuzzyrl/* ids
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents.garic import GARIC, GARICConfig, detune
 from fuzzyrl.agents.garic_population import GARICPopulation
-from fuzzyrl.train.loop import run
+from fuzzyrl.train.loop import learn, run
 
 CARTPOLE = "fuzzyrl/CartPoleContinuous-v0"
 OBS = ("x", "x_dot", "theta", "theta_dot")
@@ -32,7 +32,7 @@ def test_members_equal_single_agents_with_the_force_perturbation_and_sigma_decay
     rb = detune(load_rulebase(rulebase_path("cartpole_garic")), 0)
     env = gym.make(CARTPOLE)
     pop = GARICPopulation(rb, env.observation_space, env.action_space, seeds=SEEDS, config=config)
-    records = pop.learn([gym.make(CARTPOLE) for _ in SEEDS], total_steps=STEPS)
+    records = learn(pop, [gym.make(CARTPOLE) for _ in SEEDS], total_steps=STEPS)
     for i, seed in enumerate(SEEDS):
         env = gym.make(CARTPOLE)
         single = GARIC(rb, env.observation_space, env.action_space, seed=seed, config=config)
@@ -51,5 +51,5 @@ def test_members_equal_single_agents_with_the_force_perturbation_and_sigma_decay
         seeds=SEEDS,
         config=GARICConfig(observation=OBS, sam_sigma=options["sam_sigma"]),
     )
-    plain.learn([gym.make(CARTPOLE) for _ in SEEDS], total_steps=STEPS)
+    learn(plain, [gym.make(CARTPOLE) for _ in SEEDS], total_steps=STEPS)
     assert not np.allclose(plain.members[0].fis.params, pop.members[0].fis.params)

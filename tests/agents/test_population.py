@@ -18,7 +18,7 @@ from fuzzyrl.agents.garic_population import GARICPopulation
 from fuzzyrl.agents.population import MemberDraws, MemberStreams
 from fuzzyrl.agents.prl import PerceptionQ, PerceptionQPopulation, PRLConfig
 from fuzzyrl.train.callbacks import Callback, CheckpointCallback, CSVLogger, StopOnThreshold
-from fuzzyrl.train.loop import run
+from fuzzyrl.train.loop import learn, run
 
 SEEDS = [3, 8, 21]
 STEPS = 300
@@ -80,7 +80,7 @@ def test_fql_population_members_equal_the_single_agents(case):
     rb = make_rulebase()
     env = gym.make(env_id)
     pop = FQLPopulation(rb, env.observation_space, env.action_space, seeds=SEEDS, config=config)
-    records = pop.learn([gym.make(env_id) for _ in SEEDS], total_steps=STEPS)
+    records = learn(pop, [gym.make(env_id) for _ in SEEDS], total_steps=STEPS)
     singles = _singles(FQL, rb, env_id, config)
     for i, (single, single_records) in enumerate(singles):
         member = pop.members[i]
@@ -117,7 +117,7 @@ def test_garic_population_members_equal_the_single_agents(case):
     rb = _garic_rulebase()
     env = gym.make(CARTPOLE)
     pop = GARICPopulation(rb, env.observation_space, env.action_space, seeds=SEEDS, config=config)
-    records = pop.learn([gym.make(CARTPOLE) for _ in SEEDS], total_steps=STEPS)
+    records = learn(pop, [gym.make(CARTPOLE) for _ in SEEDS], total_steps=STEPS)
     start = rb.compile().params
     for i, (single, single_records) in enumerate(_singles(GARIC, rb, CARTPOLE, config)):
         member = pop.members[i]
@@ -135,12 +135,12 @@ def test_a_vector_env_without_autoreset_gives_the_same_members_as_single_envs():
     pop = GARICPopulation(
         rb, vec.single_observation_space, vec.single_action_space, n_agents=3, seed=5, config=config
     )
-    records = pop.learn(vec, total_steps=200)
+    records = learn(pop, vec, total_steps=200)
     assert [m.seed for m in pop.members] == [5, 6, 7]
     alone = GARICPopulation(
         rb, vec.single_observation_space, vec.single_action_space, n_agents=3, seed=5, config=config
     )
-    expected = alone.learn([gym.make(CARTPOLE) for _ in SEEDS], total_steps=200)
+    expected = learn(alone, [gym.make(CARTPOLE) for _ in SEEDS], total_steps=200)
     assert [[r.row() for r in rs] for rs in records] == [[r.row() for r in rs] for rs in expected]
     for a, b in zip(pop.members, alone.members, strict=True):
         np.testing.assert_array_equal(a.fis.params, b.fis.params)
@@ -156,7 +156,7 @@ def test_a_vector_env_that_autoresets_is_refused():
         config=GARIC_CASES["paper"],
     )
     with pytest.raises(ValueError, match="without autoreset"):
-        pop.learn(vec, total_steps=10)
+        learn(pop, vec, total_steps=10)
 
 
 def test_member_draws_give_each_member_its_own_stream():
@@ -258,7 +258,7 @@ def test_garic_population_other_conjunctions(conjunction):
     env = gym.make(CARTPOLE)
     pop = GARICPopulation(rb, env.observation_space, env.action_space, seeds=SEEDS, config=config)
     assert (pop.members[0]._kernel is None) == (conjunction == "product")
-    records = pop.learn([gym.make(CARTPOLE) for _ in SEEDS], total_steps=200)
+    records = learn(pop, [gym.make(CARTPOLE) for _ in SEEDS], total_steps=200)
     for i, (single, single_records) in enumerate(_singles(GARIC, rb, CARTPOLE, config, 200)):
         _assert_same_run(records[i], pop.members[i], single, single_records, ("aen_b",))
         np.testing.assert_allclose(pop.members[i].fis.params, single.fis.params, atol=TOL)
@@ -313,7 +313,7 @@ def test_fql_population_where_no_rule_fires(discrete):
     config = FQLConfig(epsilon=0.2)
     env = _Walk(discrete)
     pop = FQLPopulation(rb, env.observation_space, env.action_space, seeds=SEEDS, config=config)
-    records = pop.learn([_Walk(discrete) for _ in SEEDS], total_steps=STEPS)
+    records = learn(pop, [_Walk(discrete) for _ in SEEDS], total_steps=STEPS)
     unfired = 0
     for i, seed in enumerate(SEEDS):
         single = _CountingFQL(rb, env.observation_space, env.action_space, seed=seed, config=config)
@@ -381,12 +381,12 @@ def test_population_budgets_of_episodes_end_members_as_single_runs(budgets, kind
     singles = [_fql(s) for s in SEEDS]
     for steps, episodes in budgets:
         batch = _cartpoles(kind)
-        records = pop.learn(batch, total_steps=steps, total_episodes=episodes, progress_bar=False)
+        records = learn(pop, batch, total_steps=steps, total_episodes=episodes, progress_bar=False)
         for i, single in enumerate(singles):
             want = run(single, gym.make("CartPole-v1"), steps, episodes, progress_bar=False)
             _assert_same_member(pop.members[i], single, records[i], want)
     # the members finished at different steps: the batch went on past the first one, without
-    # the finished members' rows where the envs are single ones (FQLPopulation._keep)
+    # the finished members' rows where the envs are single ones (FQLPopulation.keep)
     assert len({m.num_timesteps for m in pop.members}) == len(SEEDS)
     assert len(pop.batch) == (1 if kind == "list" else len(SEEDS))
 
@@ -396,7 +396,7 @@ def test_garic_population_budget_of_episodes():
     rb = _garic_rulebase()
     env = gym.make(CARTPOLE)
     pop = GARICPopulation(rb, env.observation_space, env.action_space, seeds=SEEDS, config=config)
-    records = pop.learn([gym.make(CARTPOLE) for _ in SEEDS], total_episodes=4, progress_bar=False)
+    records = learn(pop, [gym.make(CARTPOLE) for _ in SEEDS], total_episodes=4, progress_bar=False)
     for i, seed in enumerate(SEEDS):
         single = GARIC(rb, env.observation_space, env.action_space, seed=seed, config=config)
         want = run(single, gym.make(CARTPOLE), total_episodes=4, progress_bar=False)
@@ -421,7 +421,7 @@ def test_population_callbacks_see_and_save_each_member_as_its_single_run(tmp_pat
         seen.append((state.agent.seed, record.episode, state.agent.num_timesteps))
 
     callbacks = [[*_member_callbacks(tmp_path / "pop", s), note] for s in SEEDS]
-    records = pop.learn(
+    records = learn(pop,
         [gym.make("CartPole-v1") for _ in SEEDS],
         total_steps=1500,
         total_episodes=12,
@@ -474,7 +474,7 @@ class _StopAt(Callback):
 def test_a_step_callback_stops_one_member_mid_episode():
     pop = _fql(SEEDS)
     stop = _StopAt(SEEDS[1], 37)
-    records = pop.learn(
+    records = learn(pop,
         [gym.make("CartPole-v1") for _ in SEEDS], total_steps=200, callback=stop, progress_bar=False
     )
     for i, seed in enumerate(SEEDS):
@@ -489,13 +489,13 @@ def test_a_step_callback_stops_one_member_mid_episode():
 
 def test_population_progress_bar(capsys):
     pop = _fql(SEEDS)
-    pop.learn([gym.make("CartPole-v1") for _ in SEEDS], total_steps=250, description="pop")
+    learn(pop, [gym.make("CartPole-v1") for _ in SEEDS], total_steps=250, description="pop")
     err = capsys.readouterr().err
     assert "pop" in err and "250/250" in err and "episodes=" in err
-    pop.learn([gym.make("CartPole-v1") for _ in SEEDS], total_episodes=2, description="eps")
+    learn(pop, [gym.make("CartPole-v1") for _ in SEEDS], total_episodes=2, description="eps")
     assert "6/6" in capsys.readouterr().err  # episodes of all members
     with pytest.raises(ValueError, match="total_steps or total_episodes"):
-        pop.learn([gym.make("CartPole-v1") for _ in SEEDS])
+        learn(pop, [gym.make("CartPole-v1") for _ in SEEDS])
 
 
 def test_the_population_classes_are_registered_under_their_learners_names():

@@ -8,6 +8,7 @@ import pytest
 from fuzzyrl.agents.dp import policy_evaluation
 from fuzzyrl.agents.monte_carlo import FirstVisitMC, first_visit_returns
 from fuzzyrl.agents.td_prediction import TDConfig, TDPrediction
+from fuzzyrl.train.loop import learn
 
 
 def coin(obs, rng):
@@ -33,7 +34,7 @@ def test_first_visit_returns_count_only_first_visits():
 
 def test_first_visit_mc_estimates_v_and_q_of_the_random_policy(worked_example, worked_env, v_coin):
     mc = FirstVisitMC(coin, 4, 2, seed=0, gamma=0.9)
-    mc.learn(worked_env, total_episodes=2000)
+    learn(mc, worked_env, total_episodes=2000)
     np.testing.assert_allclose(mc.V[:3], v_coin[:3], atol=0.01)
     ex = worked_example
     q_coin = ex.R + ex.gamma * ex.P @ v_coin
@@ -48,7 +49,7 @@ def test_first_visit_mc_estimates_v_and_q_of_the_random_policy(worked_example, w
 def test_td_prediction_converges_to_v_of_the_random_policy(worked_env, v_coin, lam, traces):
     cfg = TDConfig(gamma=0.9, learning_rate=0.02, trace_decay=lam, traces=traces)
     td = TDPrediction(coin, 4, seed=1, config=cfg)
-    td.learn(worked_env, total_episodes=2000)
+    learn(td, worked_env, total_episodes=2000)
     np.testing.assert_allclose(td.V[:3], v_coin[:3], atol=0.01)
     assert td.V[3] == 0.0
 

@@ -8,6 +8,7 @@ import pytest
 
 from fuzzyrl.agents.discretize import UniformDiscretizer
 from fuzzyrl.agents.tabular_q import QLambda, QLearning, Sarsa, TabularConfig
+from fuzzyrl.train.loop import learn
 
 
 @pytest.mark.parametrize("exploration", ["epsilon_greedy", "boltzmann"])
@@ -16,7 +17,7 @@ def test_q_learning_with_exploration_recovers_q_star(worked_example, worked_env,
         gamma=0.9, learning_rate=0.2, exploration=exploration, epsilon=0.3, temperature=0.5
     )
     agent = QLearning(4, 2, seed=1, config=cfg)
-    agent.learn(worked_env, total_steps=4000)
+    learn(agent, worked_env, total_steps=4000)
     np.testing.assert_allclose(agent.Q, worked_example.Q_star, atol=1e-2)
     assert [agent.predict(s) for s in range(3)] == [0, 0, 0]
 
@@ -24,7 +25,7 @@ def test_q_learning_with_exploration_recovers_q_star(worked_example, worked_env,
 def test_q_lambda_recovers_q_star(worked_example, worked_env):
     cfg = TabularConfig(gamma=0.9, learning_rate=0.2, trace_decay=0.8, epsilon=0.3)
     agent = QLambda(4, 2, seed=2, config=cfg)
-    agent.learn(worked_env, total_steps=4000)
+    learn(agent, worked_env, total_steps=4000)
     np.testing.assert_allclose(agent.Q, worked_example.Q_star, atol=1e-2)
 
 
@@ -33,7 +34,7 @@ def test_sarsa_learns_the_values_of_its_own_epsilon_greedy_policy(worked_example
     eps = 0.5
     cfg = TabularConfig(gamma=0.9, learning_rate=0.05, epsilon=eps)
     agent = Sarsa(4, 2, seed=3, config=cfg)
-    agent.learn(worked_env, total_steps=6000)
+    learn(agent, worked_env, total_steps=6000)
     # Q^π(3, b) = -1 + γ V^π(3), V^π(3) = (1-ε/2)·1 + ε/2·Q^π(3, b): -0.419 (Q* is -0.1)
     q3b = (-1 + 0.9 * (1 - eps / 2)) / (1 - 0.9 * eps / 2)
     assert agent.Q[2, 1] == pytest.approx(q3b, abs=0.2)  # a noisy target: ±0.7 a step

@@ -13,7 +13,7 @@ from gymnasium import spaces
 
 import envs  # noqa: F401 - registers the fuzzyrl/* ids
 from fuzzyrl import load_rulebase, rulebase_path
-from fuzzyrl.agents.base import Agent
+from fuzzyrl.agents.base import RulebaseLearner
 from fuzzyrl.train.callbacks import CSVLogger, EvalCallback, StopOnThreshold
 from fuzzyrl.train.curves import curve_stats, plot_learning_curve
 from fuzzyrl.train.loop import episode_seed, evaluate_policy, run
@@ -41,7 +41,7 @@ class CountdownEnv(gym.Env):
         return np.full(4, self.t, np.float32), 1.0, terminated, truncated, {"failure": terminated}
 
 
-class Recorder(Agent):
+class Recorder(RulebaseLearner):
     """Records every hook call; acts with a constant force."""
 
     name = "recorder"
