@@ -189,8 +189,7 @@ class Learner(ABC):
             return cls.config_class()
         if not isinstance(config, cls.config_class):
             raise TypeError(
-                f"{cls.__name__} takes a {cls.config_class.__name__}, "
-                f"got {type(config).__name__}"
+                f"{cls.__name__} takes a {cls.config_class.__name__}, got {type(config).__name__}"
             )
         return config
 
@@ -281,7 +280,10 @@ class Learner(ABC):
     ) -> L:
         """A fresh learner as it was constructed before the saved one learned."""
         return cls.build(
-            observation_space, action_space, seed=seed, config=config,
+            observation_space,
+            action_space,
+            seed=seed,
+            config=config,
             rulebase=rulebases.get("rulebase"),
         )
 

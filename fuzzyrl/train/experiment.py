@@ -547,7 +547,8 @@ def run_population(exp: Experiment, folder: Path, progress_bar: bool = True) -> 
     try:
         pop = make_population(exp, envs[0])
         start = time.perf_counter()
-        records = learn(pop,
+        records = learn(
+            pop,
             envs,
             total_steps=exp.total_steps,
             total_episodes=exp.total_episodes,

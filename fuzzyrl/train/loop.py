@@ -103,9 +103,7 @@ def learn(
     from fuzzyrl.agents.population import Population
 
     if isinstance(learner, Population):
-        return learner.learn(
-            env, total_steps, total_episodes, progress_bar, callback, description
-        )
+        return learner.learn(env, total_steps, total_episodes, progress_bar, callback, description)
     return run(learner, env, total_steps, total_episodes, progress_bar, callback, description)
 
 

@@ -421,7 +421,8 @@ def test_population_callbacks_see_and_save_each_member_as_its_single_run(tmp_pat
         seen.append((state.agent.seed, record.episode, state.agent.num_timesteps))
 
     callbacks = [[*_member_callbacks(tmp_path / "pop", s), note] for s in SEEDS]
-    records = learn(pop,
+    records = learn(
+        pop,
         [gym.make("CartPole-v1") for _ in SEEDS],
         total_steps=1500,
         total_episodes=12,
@@ -474,8 +475,12 @@ class _StopAt(Callback):
 def test_a_step_callback_stops_one_member_mid_episode():
     pop = _fql(SEEDS)
     stop = _StopAt(SEEDS[1], 37)
-    records = learn(pop,
-        [gym.make("CartPole-v1") for _ in SEEDS], total_steps=200, callback=stop, progress_bar=False
+    records = learn(
+        pop,
+        [gym.make("CartPole-v1") for _ in SEEDS],
+        total_steps=200,
+        callback=stop,
+        progress_bar=False,
     )
     for i, seed in enumerate(SEEDS):
         single = _fql(seed)
