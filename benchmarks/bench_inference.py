@@ -16,11 +16,13 @@ pyfuzzylite 8 needs numpy < 2: it runs in its own virtualenv (``benchmarks/.venv
 made on first use) as a subprocess, given the rulebase as FLL text
 (:func:`fuzzyrl.io.fll.dump_fll`); if that fails the benchmark says so and goes on without it.
 
-If ``OPENBLAS_CORETYPE`` or ``OPENBLAS_L2_SIZE`` is set (see the machine notes), the script
-re-runs itself with both unset, in its own process only.
+If ``OPENBLAS_CORETYPE`` or ``OPENBLAS_L2_SIZE`` is set (they override OpenBLAS's detection of
+the CPU and of its cache, and so the kernels the timed code runs), the script re-runs itself with
+both unset, in its own process only.
 
 Usage: ``python benchmarks/bench_inference.py --out runs/bench [--quick] [--clock cpu]``
 (``--clock cpu`` times by this process's CPU time: steadier when other jobs share the cores).
+The measured numbers are in ``docs/results.md``.
 """
 
 from __future__ import annotations

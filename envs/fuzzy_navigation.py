@@ -2,14 +2,14 @@
 
 Description
 -----------
-The task of Berenji's FQ-learning with fuzzy goals and constraints (FUZZ-IEEE 1994; the fuzzy RL
-tutorial, seed ``001``): the *system* is crisp — a robot moving on a ``width × height`` grid of
-cells — but its *goal* ("the robot must be in the vicinity of door k") and its *constraint*
-("keep clear of the hazard"; on the weak floor, "the load must not be substantially heavier
-than w") are fuzzy sets, given here as membership functions (plain numpy; the env knows nothing
-of fuzzyrl). The doors are in the right-hand wall, the hazard stands between the start columns
-and the doors, so the shortest way to a door runs through it; the weak floor lies on the
-shorter detour below it.
+The task of Berenji's FQ-learning with fuzzy goals and constraints (FUZZ-IEEE 1994; the FUZZ-IEEE
+2007 tutorial "Fuzzy Reinforcement Learning"): the *system* is crisp — a robot moving on a
+``width × height`` grid of cells — but its *goal* ("the robot must be in the vicinity of door k")
+and its *constraint* ("keep clear of the hazard"; on the weak floor, "the load must not be
+substantially heavier than w") are fuzzy sets, given here as membership functions (plain numpy; the
+env knows nothing of fuzzyrl). The doors are in the right-hand wall, the hazard stands between the
+start columns and the doors, so the shortest way to a door runs through it; the weak floor lies on
+the shorter detour below it.
 
 Memberships (all defaults ours; the paper gives no numbers):
 

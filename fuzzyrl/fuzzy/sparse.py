@@ -41,8 +41,8 @@ Array = np.ndarray
 #: below it the gathers of K combinations a row cost less than the dense [B, R] stages
 MAX_ACTIVE_FRACTION = 1.0 / 16.0
 #: and only for batches of at least this many (row, rule) pairs: on fewer, the dense path's
-#: dozen numpy calls cost less than the sparse path's thirty (measured: 4 inputs × 4 terms,
-#: 256 rules, break even at 30-100 rows; 16 807 rules: sparse is faster from one row on)
+#: dozen numpy calls cost less than the sparse path's thirty (the measured break-even:
+#: docs/results.md, inference engine)
 MIN_DENSE_WORK = 16_384
 #: the lookup table may have at most this many cells per rule (a sparse grid is not worth it)
 MAX_CELLS_PER_RULE = 16

@@ -1,7 +1,7 @@
 # yaml-language-server: $schema=../schema/rulebase.schema.json
 #
 # GARIC's action selection network for the cart-pole (Berenji & Khedkar 1992), with the fuzzy RL
-# tutorial's 13 rules (spec/experiments.md). Inputs in SI units, as Gymnasium's CartPole reports
+# tutorial's 13 rules (FUZZ-IEEE 2007 tutorial). Inputs in SI units, as Gymnasium's CartPole reports
 # them: theta (rad, positive = pole leaning right), theta_dot (rad/s), x (m), x_dot (m/s); the
 # output is the force on the cart (N, positive = to the right).
 #

@@ -6,7 +6,7 @@
 # every rule. Ranges and term placement are ours (not from the paper); the observation is clipped
 # to the ranges. Every input has an even number of terms, so that no term peaks at 0: with a term
 # at 0 (N, Z, P), the rule of the upright state outweighs all others near balance and its one
-# choice is the push there (in our runs FQL then stalled near 120 steps an episode).
+# choice is the push there (FQL then stalls: docs/results.md, FQL CartPole-v1).
 # The consequents written here are only the starting point of the learned rulebase: FQL learns
 # which candidate each rule prefers.
 name: fql_cartpole
