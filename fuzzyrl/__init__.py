@@ -4,11 +4,10 @@ Declarative YAML rulebases, a vectorised inference engine with analytic gradient
 published fuzzy RL learners.
 """
 
-from fuzzyrl.errors import FuzzyRLError, InputError, Problem, RulebaseError
+from fuzzyrl.errors import FuzzyRLError, InputError, Location, Problem, RulebaseError
 from fuzzyrl.fuzzy.model import (
     Antecedent,
     Consequent,
-    Location,
     Operators,
     Rule,
     RuleBase,

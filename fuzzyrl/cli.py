@@ -28,8 +28,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from fuzzyrl import __version__
-from fuzzyrl.errors import Problem, RulebaseError
-from fuzzyrl.fuzzy.model import Location
+from fuzzyrl.errors import Location, Problem, RulebaseError
 
 #: exit status: success, bad input (or bad usage), interrupted (Ctrl-C, as a shell reports it).
 OK, BAD_INPUT, INTERRUPTED = 0, 2, 130

@@ -12,7 +12,24 @@ import difflib
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
-from fuzzyrl.fuzzy.model import Location
+
+@dataclass(frozen=True)
+class Location:
+    """Where a part of an input (a rulebase, an experiment or sweep file) was written: file,
+    1-based line and column.
+
+    It lives here, in the bottom layer, because every :class:`Problem` holds one; the rulebase
+    model (:mod:`fuzzyrl.fuzzy.model`) records one for each of its parts.
+    """
+
+    file: str = "<memory>"
+    line: int = 0
+    column: int = 0
+
+    def __str__(self) -> str:
+        if self.line:
+            return f"{self.file}:{self.line}:{self.column}"
+        return self.file
 
 
 @dataclass(frozen=True)

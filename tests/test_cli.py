@@ -11,8 +11,7 @@ from pathlib import Path
 import pytest
 
 from fuzzyrl import cli
-from fuzzyrl.errors import Problem, RulebaseError
-from fuzzyrl.fuzzy.model import Location
+from fuzzyrl.errors import Location, Problem, RulebaseError
 
 ROOT = Path(__file__).resolve().parents[1]
 BROKEN = sorted((ROOT / "tests" / "io" / "broken").glob("*.yaml"))

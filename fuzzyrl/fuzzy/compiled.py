@@ -52,16 +52,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from fuzzyrl.errors import InputError, Problem, RulebaseError
+from fuzzyrl.errors import InputError, Location, Problem, RulebaseError
 from fuzzyrl.fuzzy.model import (
     GRID_DEFUZZIFIERS,
     SHAPE_PARAM_NAMES,
-    Location,
     RuleBase,
     Variable,
 )
 from fuzzyrl.fuzzy.sparse import SparsePlan, SparseStrengths
 from fuzzyrl.fuzzy.terms import FAMILIES, Family
+from fuzzyrl.fuzzy.validate import problems
 
 Array = np.ndarray
 
@@ -992,10 +992,6 @@ def _exclusive_products(G: Array) -> Array:
 
 def _check_valid(rb: RuleBase) -> None:
     """Raise RulebaseError if the rulebase is not valid (the loader's semantic checks)."""
-    try:
-        from fuzzyrl.fuzzy.validate import problems
-    except ImportError:  # pragma: no cover - validate.py is part of the package
-        return
     found = problems(rb)
     if found:
         raise RulebaseError(found)

@@ -31,6 +31,8 @@ import copy
 from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
+from fuzzyrl.errors import Location
+
 if TYPE_CHECKING:  # pragma: no cover
     from fuzzyrl.fuzzy.compiled import CompiledFIS
 
@@ -73,20 +75,6 @@ AGGREGATIONS = ("max", "sum")
 #: grid defuzzifiers of Mamdani inference, then the rule-wise ones.
 GRID_DEFUZZIFIERS = ("centroid", "bisector", "mom", "som", "lom")
 DEFUZZIFIERS = (*GRID_DEFUZZIFIERS, "wavg", "wsum", "lmom")
-
-
-@dataclass(frozen=True)
-class Location:
-    """Where a part of a rulebase was written: file, 1-based line and column."""
-
-    file: str = "<memory>"
-    line: int = 0
-    column: int = 0
-
-    def __str__(self) -> str:
-        if self.line:
-            return f"{self.file}:{self.line}:{self.column}"
-        return self.file
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,7 @@ import re
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 
-from fuzzyrl.errors import Problem, did_you_mean
+from fuzzyrl.errors import Location, Problem, did_you_mean
 from fuzzyrl.fuzzy.model import (
     AGGREGATIONS,
     CONJUNCTIONS,
@@ -30,13 +30,12 @@ from fuzzyrl.fuzzy.model import (
     IMPLICATIONS,
     SHAPE_ARITY,
     TSK_SHAPES,
-    Location,
     Rule,
     RuleBase,
     Term,
     Variable,
 )
-from fuzzyrl.io.rule_grammar import KEYWORDS, RuleSyntaxError, parse_rule_spans
+from fuzzyrl.fuzzy.rule_grammar import KEYWORDS, RuleSyntaxError, parse_rule_spans
 
 #: a path into the rulebase file layout: section, variable, "terms", term / "rules", index ...
 Path = tuple[str | int, ...]

@@ -65,10 +65,10 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from fuzzyrl.errors import Problem, RulebaseError, did_you_mean
-from fuzzyrl.fuzzy.model import Location, Operators, Rule, RuleBase, Term, Variable
+from fuzzyrl.errors import Location, Problem, RulebaseError, did_you_mean
+from fuzzyrl.fuzzy.model import Operators, Rule, RuleBase, Term, Variable
+from fuzzyrl.fuzzy.rule_grammar import RuleSyntaxError, parse_rule
 from fuzzyrl.fuzzy.validate import problems
-from fuzzyrl.io.rule_grammar import RuleSyntaxError, parse_rule
 from fuzzyrl.io.yaml_io import format_rule
 
 #: FLL term class → (our shape, number of FLL parameters or None for "one an input + 1").

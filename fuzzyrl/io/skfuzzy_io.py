@@ -32,12 +32,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from fuzzyrl.errors import Problem, RulebaseError
+from fuzzyrl.errors import Location, Problem, RulebaseError
 from fuzzyrl.fuzzy.model import (
     GRID_DEFUZZIFIERS,
     Antecedent,
     Consequent,
-    Location,
     Operators,
     Rule,
     RuleBase,

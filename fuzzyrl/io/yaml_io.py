@@ -24,7 +24,7 @@ The file format (a JSON Schema for editors ships as ``fuzzyrl/schema/rulebase.sc
 Loading reads the text with ruamel.yaml in round-trip mode, so every key and value knows its line
 and column. Nothing in a file is ever executed: YAML tags (``!!python/object`` or any other) and
 aliases are refused before anything is constructed, rule strings are parsed by
-:mod:`fuzzyrl.io.rule_grammar`, and term strings by a number pattern. Every problem found is
+:mod:`fuzzyrl.fuzzy.rule_grammar`, and term strings by a number pattern. Every problem found is
 collected and raised together as one :class:`~fuzzyrl.errors.RulebaseError`, each problem naming
 ``file:line:column``, what was expected there and, for a misspelt name, the nearest valid one.
 
@@ -55,18 +55,17 @@ from ruamel.yaml.events import (
     ScalarEvent,
 )
 
-from fuzzyrl.errors import Problem, RulebaseError, did_you_mean
+from fuzzyrl.errors import Location, Problem, RulebaseError, did_you_mean
 from fuzzyrl.fuzzy.model import (
-    Location,
     Operators,
     Rule,
     RuleBase,
     Term,
     Variable,
 )
+from fuzzyrl.fuzzy.rule_grammar import RuleSyntaxError, parse_rule_spans
 from fuzzyrl.fuzzy.validate import Finding, Path, findings, locate_findings
 from fuzzyrl.io.atomic import atomic_write
-from fuzzyrl.io.rule_grammar import RuleSyntaxError, parse_rule_spans
 
 #: the JSON Schema of the file format, shipped with the package.
 SCHEMA_PATH = FilePath(__file__).resolve().parent.parent / "schema" / "rulebase.schema.json"

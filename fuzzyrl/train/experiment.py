@@ -60,8 +60,8 @@ from typing import Any
 
 from ruamel.yaml.comments import CommentedMap
 
-from fuzzyrl.errors import Problem, RulebaseError, did_you_mean
-from fuzzyrl.fuzzy.model import Location, RuleBase
+from fuzzyrl.errors import Location, Problem, RulebaseError, did_you_mean
+from fuzzyrl.fuzzy.model import RuleBase
 from fuzzyrl.io.yaml_io import DocumentReader, read_document, type_name
 
 #: the keys an experiment file may have.

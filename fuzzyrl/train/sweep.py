@@ -68,8 +68,7 @@ from typing import Any
 import numpy as np
 from ruamel.yaml.comments import CommentedMap, CommentedSeq
 
-from fuzzyrl.errors import FuzzyRLError, Problem, RulebaseError, did_you_mean
-from fuzzyrl.fuzzy.model import Location
+from fuzzyrl.errors import FuzzyRLError, Location, Problem, RulebaseError, did_you_mean
 from fuzzyrl.io.atomic import atomic_write
 from fuzzyrl.io.yaml_io import DocumentReader, _is_number, read_document, type_name
 from fuzzyrl.train.callbacks import write_csv

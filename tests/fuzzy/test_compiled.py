@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from fuzzyrl import InputError, Operators, RuleBase, Term, Variable, load_rulebase, rulebase_path
-from fuzzyrl.io.rule_grammar import parse_rule
+from fuzzyrl.fuzzy.rule_grammar import parse_rule
 
 
 def _gap_rulebase(defuzzifier: str, default: float | None) -> RuleBase:

@@ -7,18 +7,18 @@ from dataclasses import replace
 
 import pytest
 
+from fuzzyrl.errors import Location
 from fuzzyrl.fuzzy.model import (
     Antecedent,
     Consequent,
-    Location,
     Operators,
     Rule,
     RuleBase,
     Term,
     Variable,
 )
+from fuzzyrl.fuzzy.rule_grammar import parse_rule
 from fuzzyrl.fuzzy.validate import findings, problems
-from fuzzyrl.io.rule_grammar import parse_rule
 
 
 def _tri(name: str, a: float, b: float, c: float) -> Term:

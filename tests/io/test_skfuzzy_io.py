@@ -11,7 +11,7 @@ import skfuzzy as fuzz
 from skfuzzy import control as ctrl
 
 from fuzzyrl import Operators, RuleBase, RulebaseError, Term, Variable, load_rulebase, rulebase_path
-from fuzzyrl.io.rule_grammar import parse_rule
+from fuzzyrl.fuzzy.rule_grammar import parse_rule
 from fuzzyrl.io.skfuzzy_io import (
     from_skfuzzy,
     identify_term,

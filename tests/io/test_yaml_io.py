@@ -18,7 +18,7 @@ from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.errors import RulebaseError
 from fuzzyrl.fuzzy import model
 from fuzzyrl.fuzzy.model import Operators, RuleBase, Term, Variable
-from fuzzyrl.io.rule_grammar import parse_rule
+from fuzzyrl.fuzzy.rule_grammar import parse_rule
 from fuzzyrl.io.yaml_io import SCHEMA_PATH, DocumentReader, dump_rulebase, format_number
 
 RULEBASES = Path(__file__).resolve().parents[2] / "fuzzyrl" / "rulebases"

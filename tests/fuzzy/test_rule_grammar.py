@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fuzzyrl.fuzzy.model import Antecedent, Consequent, Rule
-from fuzzyrl.io.rule_grammar import (
+from fuzzyrl.fuzzy.rule_grammar import (
     KEYWORDS,
     RuleSyntaxError,
     parse_rule,
