@@ -42,6 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from fuzzyrl import Antecedent, Consequent, Operators, Rule, RuleBase, Term, Variable
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.io.fll import dump_fll
 from fuzzyrl.io.skfuzzy_io import simpful_outputs, skfuzzy_simulation, to_simpful
 
@@ -276,7 +277,7 @@ def case_batch(table: list, n_rows: int, repeat: int, slow_rows: int) -> dict:
         )
     )
     X = np.random.default_rng(0).uniform(0.0, 1.0, (n_rows, 2))
-    fis = rb.compile()
+    fis = CompiledFIS(rb)
     ours = fis(X)[:, 0]
     case = "mamdani 2x3, 9 rules"
     base = row(table, case, "fuzzyrl", n_rows, seconds(lambda: fis(X), repeat))
@@ -324,7 +325,7 @@ def case_batch(table: list, n_rows: int, repeat: int, slow_rows: int) -> dict:
 
 def case_single(table: list, number: int, repeat: int) -> dict:
     rb = full_grid(2, 3, "wavg")
-    fis = rb.compile()
+    fis = CompiledFIS(rb)
     x = np.array([0.37, 0.81])
     case = "single state"
     row(table, case, "fuzzyrl (TSK, 9 rules)", 1, seconds(lambda: fis(x), repeat, number))
@@ -348,7 +349,7 @@ def case_single(table: list, number: int, repeat: int) -> dict:
         1,
         seconds(skfuzzy_one, repeat, max(1, number // 100)),
     )
-    mfis = mamdani.compile()
+    mfis = CompiledFIS(mamdani)
     row(table, case, "fuzzyrl (Mamdani)", 1, seconds(lambda: mfis(x), repeat, number))
     return {"tsk_value": float(fis(x)[0]), "pyfuzzylite_value": fl.get("value")}
 
@@ -359,7 +360,7 @@ def case_large(table: list, n_rows: int, repeat: int) -> dict:
     for defuzzifier in ("centroid", "wavg"):
         rb = full_grid(5, 7, defuzzifier)
         t = clock()
-        fis = rb.compile()
+        fis = CompiledFIS(rb)
         compile_s = clock() - t
         case = f"5x7 grid, {len(rb.rules)} rules"
         row(

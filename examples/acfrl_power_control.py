@@ -53,8 +53,9 @@ from envs.power_control import (
     simulate_average_cost,
     table_policy,
 )
-from fuzzyrl import load_rulebase, rulebase_path
+from fuzzyrl import dump_rulebase, load_rulebase, rulebase_path
 from fuzzyrl.agents.acfrl import ACFRL, ACFRLConfig
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.fuzzy.model import RuleBase
 from fuzzyrl.train.callbacks import Callback
 from fuzzyrl.train.loop import learn
@@ -97,7 +98,7 @@ class ExactCostCurve(Callback):
 
 def best_six_rule(rulebase: RuleBase, model: PowerControlModel, max_power: float) -> float:
     """Exact cost of the best consequents p1..p6 by direct search (labels as shipped)."""
-    fis = rulebase.compile()
+    fis = CompiledFIS(rulebase)
     X = state_inputs(model)
     grad = fis.gradient(X)
     index = [
@@ -170,7 +171,7 @@ def train_one(
         exact_cost=model.policy_cost(table),
         sim_cost=sim,
         seconds=time.perf_counter() - start,
-        tuned_yaml=agent.rulebase().dump(),
+        tuned_yaml=dump_rulebase(agent.rulebase()),
     )
 
 

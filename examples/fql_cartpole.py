@@ -30,7 +30,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from fuzzyrl import load_rulebase, rulebase_path
+from fuzzyrl import dump_rulebase, load_rulebase, rulebase_path
 from fuzzyrl.agents.discretize import UniformDiscretizer
 from fuzzyrl.agents.fql import FQL, FQLConfig
 from fuzzyrl.agents.tabular_q import QLearning, TabularConfig
@@ -85,7 +85,7 @@ def run_fql(seed: int, episodes: int, out: Path) -> Threshold:
     stop = Threshold()
     learn(agent, env, total_episodes=episodes, progress_bar=False, callback=stop)
     (out / "rulebases").mkdir(parents=True, exist_ok=True)
-    agent.rulebase().dump(str(out / "rulebases" / f"fql_seed{seed}.yaml"))
+    dump_rulebase(agent.rulebase(), str(out / "rulebases" / f"fql_seed{seed}.yaml"))
     return stop
 
 

@@ -26,7 +26,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from fuzzyrl import load_rulebase, rulebase_path
+from fuzzyrl import dump_rulebase, load_rulebase, rulebase_path
 from fuzzyrl.agents.fql import FQL, FQLConfig
 from fuzzyrl.train.loop import evaluate_policy, run
 
@@ -48,7 +48,7 @@ def run_seed(seed: int, episodes: int, n_eval: int, out: Path) -> tuple[float, f
     )
     records = run(agent, env, total_episodes=episodes, progress_bar=False)
     (out / "rulebases").mkdir(parents=True, exist_ok=True)
-    agent.rulebase().dump(str(out / "rulebases" / f"fql_seed{seed}.yaml"))
+    dump_rulebase(agent.rulebase(), str(out / "rulebases" / f"fql_seed{seed}.yaml"))
     returns, _ = evaluate_policy(agent, env, n_episodes=n_eval)
     return float(np.mean(returns)), float(np.mean([r.ret for r in records[-20:]]))
 

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from envs import sensor_allocation_v0
+from fuzzyrl import dump_rulebase
 from fuzzyrl.agents.coevolutionary_prl import CoevolutionaryPRLConfig, CoevolutionaryPRLTeam
 from fuzzyrl.train.parallel_loop import Runner
 from fuzzyrl.train.sweep import mean_ci95
@@ -123,8 +124,9 @@ def main(argv: list[str] | None = None) -> None:
                 {name: policy.theta[0].tolist() for name, policy in team.policies.items()}
             )
             for name, rulebases in team.rulebases().items():
-                rulebases[0].dump(
-                    str(args.out / "rulebases" / f"lambda{lam:g}_seed{seed}_{name}.yaml")
+                dump_rulebase(
+                    rulebases[0],
+                    str(args.out / "rulebases" / f"lambda{lam:g}_seed{seed}_{name}.yaml"),
                 )
             print(f"λ {lam:g} seed {seed}: before {b:.3f} after {a:.3f}", flush=True)
 

@@ -29,6 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from envs import tileworld_v0
+from fuzzyrl import dump_rulebase
 from fuzzyrl.agents.tileworld_agents import KINDS, MACFRLConfig, MACFRLTeam
 from fuzzyrl.train.parallel_loop import Runner
 from fuzzyrl.train.sweep import mean_ci95
@@ -118,8 +119,9 @@ def main(argv: list[str] | None = None) -> None:
             crowd[kind].append(crowded)
             if kind in learned:
                 learned[kind].append(consequents(team))
-                team.policy.rulebases()[0].dump(
-                    str(args.out / "rulebases" / f"{kind}_seed{seed}.yaml")
+                dump_rulebase(
+                    team.policy.rulebases()[0],
+                    str(args.out / "rulebases" / f"{kind}_seed{seed}.yaml"),
                 )
         print(f"seed {seed}: " + ", ".join(f"{k} {scores[k][-1]:.3f}" for k in KINDS), flush=True)
 

@@ -25,6 +25,14 @@ def load_rulebase(source: str, *, text: str | None = None) -> RuleBase:
     return _load(source, text=text)
 
 
+def dump_rulebase(rb: RuleBase, path: str | None = None) -> str:
+    """The YAML text of ``rb``, written to ``path`` if given (see
+    :func:`fuzzyrl.io.yaml_io.dump_rulebase`)."""
+    from fuzzyrl.io.yaml_io import dump_rulebase as _dump
+
+    return _dump(rb, path)
+
+
 def rulebase_path(name: str) -> str:
     """Path of a shipped rulebase by name (``"cartpole_garic"``), installed or in a checkout."""
     from importlib.resources import files
@@ -50,6 +58,7 @@ __all__ = [
     "RulebaseError",
     "Term",
     "Variable",
+    "dump_rulebase",
     "load_rulebase",
     "rulebase_path",
 ]

@@ -305,7 +305,7 @@ def plot_command(args: argparse.Namespace) -> int:
     if kind == "variables":
         plot_variables(rb, args.out)
     elif kind == "surface":
-        plot_surface(rb.compile(), args.out)
+        plot_surface(CompiledFIS(rb), args.out)
     else:
         if not args.input:
             print("fuzzyrl plot: --kind activity needs --input V1,V2,...")
@@ -315,6 +315,6 @@ def plot_command(args: argparse.Namespace) -> int:
         except argparse.ArgumentTypeError as err:
             print(f"fuzzyrl plot: {err}")
             return 2
-        plot_rule_activity(rb.compile(), x, args.out)
+        plot_rule_activity(CompiledFIS(rb), x, args.out)
     print(f"{args.out}: {kind} of {args.file}")
     return 0

@@ -8,13 +8,14 @@ import numpy as np
 
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.cli import main
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.io.fll import load_fll
 
 DATA = Path(__file__).parent / "io" / "data"
 
 
 def _outputs(rb, X):
-    return rb.compile()(X)
+    return CompiledFIS(rb)(X)
 
 
 def test_fll_to_yaml_gives_a_valid_rulebase_computing_the_same_outputs(tmp_path, capsys):

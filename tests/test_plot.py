@@ -9,6 +9,7 @@ import pytest
 from PIL import Image
 
 from fuzzyrl import load_rulebase, rulebase_path
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.plot import (
     DPI,
     PANEL_HEIGHT,
@@ -54,7 +55,7 @@ def test_plot_variables_draws_tsk_constants_as_vertical_lines(tmp_path):
 
 
 def test_plot_surface_is_the_engine_on_a_grid(tmp_path):
-    fis = load_rulebase(rulebase_path("tipping")).compile()
+    fis = CompiledFIS(load_rulebase(rulebase_path("tipping")))
     out = tmp_path / "surface.png"
     fig = plot_surface(fis, out, points=21)
     assert len(fig.axes) == 2  # the 3-D surface and its colour bar
@@ -72,13 +73,13 @@ def test_plot_surface_needs_two_inputs():
     rb = load_rulebase(rulebase_path("tipping"))
     one = rb.replace(inputs=rb.inputs[1:], rules=rb.rules[1:2])  # service and the rule on it
     with pytest.raises(ValueError, match="needs two inputs"):
-        surface_grid(one.compile())
+        surface_grid(CompiledFIS(one))
     with pytest.raises(ValueError, match="two different indices"):
-        surface_grid(rb.compile(), inputs=(0, 0))
+        surface_grid(CompiledFIS(rb), inputs=(0, 0))
 
 
 def test_rule_activity_has_a_bar_a_rule_at_its_strength(tmp_path):
-    fis = load_rulebase(rulebase_path("tipping")).compile()
+    fis = CompiledFIS(load_rulebase(rulebase_path("tipping")))
     x = [6.5, 9.8]
     out = tmp_path / "activity.png"
     fig = plot_rule_activity(fis, x, out)
@@ -94,7 +95,7 @@ def test_rule_activity_has_a_bar_a_rule_at_its_strength(tmp_path):
 
 
 def test_rule_activity_of_a_tsk_output_stems_the_rule_values(tmp_path):
-    fis = load_rulebase(rulebase_path("cartpole_garic")).compile()
+    fis = CompiledFIS(load_rulebase(rulebase_path("cartpole_garic")))
     x = [0.03, 0.2, 0.5, -0.4]
     fig = plot_rule_activity(fis, x, tmp_path / "garic.png")
     stems = fig.axes[1].containers

@@ -9,7 +9,7 @@ A :class:`Learner` is built from the env's Gymnasium spaces, a seed and a typed 
     fuzzyrl.train.learn(agent, env, total_episodes=50, progress_bar=True, callback=None)
     action = agent.predict(obs, deterministic=True)
     agent.save("runs/garic.zip"); agent = Learner.load("runs/garic.zip")
-    agent.rulebase().dump("tuned.yaml")
+    dump_rulebase(agent.rulebase(), "tuned.yaml")
 
 The loop is not the learner's (:mod:`fuzzyrl.train.loop`; ``agents`` never imports ``train``):
 it drives any env with any learner through four hooks, which is all a new learner implements —
@@ -62,8 +62,10 @@ from typing import Any, ClassVar, TypeVar
 import numpy as np
 from gymnasium import spaces
 
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.fuzzy.model import RuleBase
 from fuzzyrl.io.atomic import atomic_write
+from fuzzyrl.io.yaml_io import dump_rulebase
 
 Array = np.ndarray
 L = TypeVar("L", bound="Learner")
@@ -316,7 +318,7 @@ class Learner(ABC):
             zf.writestr("meta.json", json.dumps(meta, indent=1))
             zf.writestr("arrays.npz", arrays.getvalue())
             for stem, rb in rulebases.items():
-                zf.writestr(f"{stem}.yaml", rb.dump())
+                zf.writestr(f"{stem}.yaml", dump_rulebase(rb))
         return atomic_write(path, buf.getvalue())
 
     @classmethod
@@ -378,7 +380,7 @@ class RulebaseLearner(Learner):
         config: LearnerConfig | None = None,
     ) -> None:
         self.config = self._resolve_config(config)
-        self.fis = rulebase.compile()
+        self.fis = CompiledFIS(rulebase)
         self._obs_index = self._observation_index(rulebase)
         super().__init__(observation_space, action_space, seed=seed, config=self.config)
 
@@ -413,7 +415,7 @@ class RulebaseLearner(Learner):
         return np.asarray(obs, dtype=np.float64).reshape(-1)[self._obs_index]
 
     def rulebase(self) -> RuleBase:
-        """The rulebase with the learned parameters (write it with ``.dump(path)``)."""
+        """The rulebase with the learned parameters (write it with ``dump_rulebase``)."""
         return self.fis.to_rulebase()
 
     def rulebases(self) -> dict[str, RuleBase]:

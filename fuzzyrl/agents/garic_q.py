@@ -96,6 +96,7 @@ from fuzzyrl.agents.base import LearnerConfig, RulebaseLearner
 from fuzzyrl.agents.garic import GARIC, GARICConfig, detune
 from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.fuzzy.model import RuleBase, Variable
+from fuzzyrl.io.yaml_io import dump_rulebase
 
 Array = np.ndarray
 
@@ -353,7 +354,7 @@ class GARICQ(RulebaseLearner):
     # -- persistence ----------------------------------------------------------------------------
     def _arrays(self) -> dict[str, Array]:
         out: dict[str, Array] = {
-            "society": np.array([m.fis.rulebase.dump() for m in self.members]),
+            "society": np.array([dump_rulebase(m.fis.rulebase) for m in self.members]),
             "wins": self.wins,
         }
         for k, m in enumerate(self.members):
@@ -365,7 +366,7 @@ class GARICQ(RulebaseLearner):
         from fuzzyrl import load_rulebase
 
         texts = [str(t) for t in arrays["society"]]
-        if texts != [m.fis.rulebase.dump() for m in self.members]:
+        if texts != [dump_rulebase(m.fis.rulebase) for m in self.members]:
             self._build([load_rulebase(f"society[{k}]", text=t) for k, t in enumerate(texts)])
         self.wins[:] = arrays["wins"]
         for k, m in enumerate(self.members):

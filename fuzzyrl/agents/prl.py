@@ -32,6 +32,7 @@ import numpy as np
 
 from fuzzyrl.agents.exploration import ExplorationConfig, greedy
 from fuzzyrl.agents.population import MemberDraws, select
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.fuzzy.model import RuleBase
 
 Array = np.ndarray
@@ -77,7 +78,7 @@ class PerceptionQ:
             )
         self.config = config
         self.rng = rng
-        self.fis = rulebase.compile()
+        self.fis = CompiledFIS(rulebase)
         self.explorer = config.explorer()
         self._theta_index = np.array(
             [self.fis.param_index(out.name, t.name).start for t in out.terms], dtype=np.intp

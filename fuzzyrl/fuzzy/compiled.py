@@ -561,7 +561,7 @@ _HEDGE_POWER = {"very": 2.0, "somewhat": 0.5}
 class CompiledFIS:
     """A rulebase compiled into flat arrays; call it on a batch ``X[B, n_inputs]``.
 
-    >>> fis = load_rulebase("rulebases/tipping.yaml").compile()   # doctest: +SKIP
+    >>> fis = CompiledFIS(load_rulebase("rulebases/tipping.yaml"))   # doctest: +SKIP
     >>> fis([[6.5, 9.8]])                                        # doctest: +SKIP
     """
 
@@ -589,6 +589,7 @@ class CompiledFIS:
         self.term_keys: list[tuple[str, str]] = []
         self.blocks: list[_Block] = []
         self._block_vars: list[Array] = []
+        term_local: list[int] = []  # each column's index among its input's terms
         col = 0
         for shape in dict.fromkeys(e[0] for e in entries):
             members = [e for e in entries if e[0] == shape]
@@ -599,6 +600,7 @@ class CompiledFIS:
             for _, vi, ti in members:
                 var, term = rb.inputs[vi], rb.inputs[vi].terms[ti]
                 self.term_keys.append((var.name, term.name))
+                term_local.append(ti)
                 theta_parts.append(np.asarray(term.params, dtype=float))
                 names.extend(f"{var.name}.{term.name}.{q}" for q in SHAPE_PARAM_NAMES[shape])
             self.blocks.append(block)
@@ -668,8 +670,18 @@ class CompiledFIS:
         self.param_names = names
         self.initial_params = self.params.copy()
         self._params_key: bytes | None = None
-        #: the lookup of the rules that can fire (fuzzyrl.fuzzy.sparse), None: always dense
-        self._sparse = SparsePlan.build(self) if all(o.sparse_ok for o in self.outputs) else None
+        #: the lookup of the rules that can fire (fuzzyrl.fuzzy.sparse), None: always dense; for
+        #: hedge-free min/product conjunctions of every input, under outputs that aggregate sparse
+        self._sparse = None
+        if self._slotwise and self._full_slots and S == self.n_inputs:
+            if all(o.sparse_ok for o in self.outputs):
+                self._sparse = SparsePlan.build(
+                    self.ant_idx,
+                    self.term_var,
+                    np.array(term_local, dtype=np.intp),
+                    self.conjunction == "product",
+                    self.weights if self._weighted else None,
+                )
 
     # -- parameter access ---------------------------------------------------------------------
     def param_index(self, variable: str, term: str) -> slice:

@@ -1,8 +1,9 @@
 """The declarative rulebase model: plain, comparable data that knows where it came from.
 
-A :class:`RuleBase` is what a person wrote (in YAML or in Python); :meth:`RuleBase.compile` turns it
-into the flat arrays of :class:`fuzzyrl.fuzzy.compiled.CompiledFIS`, and
-:meth:`CompiledFIS.to_rulebase` writes learned parameters back into a copy of it.
+A :class:`RuleBase` is what a person wrote (in YAML or in Python); ``CompiledFIS(rulebase)``
+turns it into the flat arrays of :class:`fuzzyrl.fuzzy.compiled.CompiledFIS`, and
+:meth:`CompiledFIS.to_rulebase` writes learned parameters back into a copy of it. The model knows
+neither of the layers built on it: the engine compiles it, :mod:`fuzzyrl.io` reads and writes it.
 
 Term shapes and their parameters (the order fuzzylite's FLL writes them in):
 
@@ -29,12 +30,8 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass, field, replace
-from typing import TYPE_CHECKING
 
 from fuzzyrl.errors import Location
-
-if TYPE_CHECKING:  # pragma: no cover
-    from fuzzyrl.fuzzy.compiled import CompiledFIS
 
 #: number of parameters of each shape (``linear`` depends on the number of inputs: ``None``).
 SHAPE_ARITY: dict[str, int | None] = {
@@ -209,15 +206,3 @@ class RuleBase:
             outputs=tuple(fix(v) for v in self.outputs),
             document=copy.deepcopy(self.document),
         )
-
-    def compile(self) -> CompiledFIS:
-        """Flat numpy arrays ready for batch evaluation (see :mod:`fuzzyrl.fuzzy.compiled`)."""
-        from fuzzyrl.fuzzy.compiled import CompiledFIS
-
-        return CompiledFIS(self)
-
-    def dump(self, path: str | None = None) -> str:
-        """Write the rulebase as YAML (comments and key order of a loaded file are kept)."""
-        from fuzzyrl.io.yaml_io import dump_rulebase
-
-        return dump_rulebase(self, path)

@@ -28,12 +28,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
-
-if TYPE_CHECKING:  # pragma: no cover
-    from fuzzyrl.fuzzy.compiled import CompiledFIS
 
 Array = np.ndarray
 
@@ -69,51 +65,78 @@ class SparseStrengths:
 
 
 class SparsePlan:
-    """The compiled lookup of a rulebase whose rules are full conjunctions (see module doc)."""
+    """The compiled lookup of a rulebase whose rules are full conjunctions (see module doc).
 
-    def __init__(self, fis: CompiledFIS, table: Array, strides: Array, term_local: Array):
-        self.n_rules = fis.n_rules
-        self.product = fis.conjunction == "product"
-        self.weights = fis.weights if fis._weighted else None
+    Built from the engine's arrays (:class:`fuzzyrl.fuzzy.compiled.CompiledFIS` decides when its
+    rules qualify: ``min`` or ``product`` conjunctions of every input, no hedges, no ``or``).
+    """
+
+    def __init__(
+        self,
+        table: Array,
+        strides: Array,
+        term_var: Array,
+        term_local: Array,
+        product: bool,
+        weights: Array | None,
+    ):
+        self.n_rules = int((table >= 0).sum())
+        self.product = product
+        self.weights = weights
         self.table = table  #: cell → rule index, -1 where no rule
         self.full = bool((table >= 0).all())
         self.strides = strides  #: of each input's term index in the cell number
         # [n_inputs, most terms]: each input's columns of M in local order, padded with the
         # column of zeros that strengths() appends (when the inputs differ in their numbers)
-        sizes = np.bincount(fis.term_var, minlength=fis.n_inputs)
-        self.cols = np.full((fis.n_inputs, sizes.max()), fis.n_terms, dtype=np.intp)
-        for i in range(fis.n_inputs):
-            mine = np.flatnonzero(fis.term_var == i)
+        n_inputs, n_terms = len(strides), len(term_var)
+        sizes = np.bincount(term_var, minlength=n_inputs)
+        self.cols = np.full((n_inputs, sizes.max()), n_terms, dtype=np.intp)
+        for i in range(n_inputs):
+            mine = np.flatnonzero(term_var == i)
             self.cols[i, term_local[mine]] = mine
-        self.padded = bool((self.cols == fis.n_terms).any())
-        self.limit = MAX_ACTIVE_FRACTION * fis.n_rules
+        self.padded = bool((self.cols == n_terms).any())
+        self.limit = MAX_ACTIVE_FRACTION * self.n_rules
 
     @classmethod
-    def build(cls, fis: CompiledFIS) -> SparsePlan | None:
-        """The plan, or None when the rulebase is not such a lookup table or not worth one."""
-        R, n_in = fis.n_rules, fis.n_inputs
-        if MAX_ACTIVE_FRACTION * R < 1.0 or fis.conjunction not in ("min", "product"):
+    def build(
+        cls,
+        ant_idx: Array,
+        term_var: Array,
+        term_local: Array,
+        product: bool,
+        weights: Array | None,
+    ) -> SparsePlan | None:
+        """The plan, or None when the rules are not such a lookup table or not worth one.
+
+        Parameters
+        ----------
+        ant_idx
+            ``[n_rules, n_inputs]``: the term (memberships column) of each antecedent.
+        term_var
+            ``[n_terms]``: each column's input.
+        term_local
+            ``[n_terms]``: each column's index among its input's terms.
+        product
+            The conjunction is ``product`` (else ``min``).
+        weights
+            ``[n_rules]`` rule weights, None when all are 1.
+        """
+        R, n_in = ant_idx.shape
+        if MAX_ACTIVE_FRACTION * R < 1.0:
             return None  # too few rules for a row's candidates ever to be few enough
-        if fis._has_hedges or fis._any_or or not fis._full_slots or fis.n_slots != n_in:
-            return None
-        sizes = np.bincount(fis.term_var, minlength=n_in)
+        sizes = np.bincount(term_var, minlength=n_in)
         if float(np.prod(sizes.astype(float))) > MAX_CELLS_PER_RULE * R:
             return None
-        variables = fis.term_var[fis.ant_idx]  # [R, n_in]
+        variables = term_var[ant_idx]  # [R, n_in]
         if not (np.sort(variables, axis=1) == np.arange(n_in)).all():
             return None  # a rule leaves an input out or names one twice
-        # each term's index among its input's terms (the order of the variable's term list)
-        term_local = np.empty(fis.n_terms, dtype=np.intp)
-        names = {v.name: [t.name for t in v.terms] for v in fis.rulebase.inputs}
-        for col, (var, term) in enumerate(fis.term_keys):
-            term_local[col] = names[var].index(term)
         strides = np.cumprod([1, *sizes[::-1][:-1]])[::-1]  # row-major over the inputs
-        cells = (term_local[fis.ant_idx] * strides[variables]).sum(axis=1)
+        cells = (term_local[ant_idx] * strides[variables]).sum(axis=1)
         if len(np.unique(cells)) != R:
             return None  # two rules with the same antecedents
         table = np.full(int(np.prod(sizes)), -1, dtype=np.intp)
         table[cells] = np.arange(R)
-        return cls(fis, table, strides, term_local)
+        return cls(table, strides, term_var, term_local, product, weights)
 
     def strengths(self, M: Array) -> SparseStrengths | None:
         """The candidate rules and their strengths of memberships M [B, n_terms], or None when

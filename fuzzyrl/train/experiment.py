@@ -62,7 +62,7 @@ from ruamel.yaml.comments import CommentedMap
 
 from fuzzyrl.errors import Location, Problem, RulebaseError, did_you_mean
 from fuzzyrl.fuzzy.model import RuleBase
-from fuzzyrl.io.yaml_io import DocumentReader, read_document, type_name
+from fuzzyrl.io.yaml_io import DocumentReader, dump_rulebase, read_document, type_name
 
 #: the keys an experiment file may have.
 EXPERIMENT_KEYS = (
@@ -573,7 +573,7 @@ def _seed_result(
     from fuzzyrl.io.atomic import atomic_write
 
     agent.save(folder / "agent.zip")
-    atomic_write(folder / "tuned.yaml", agent.rulebase().dump())
+    atomic_write(folder / "tuned.yaml", dump_rulebase(agent.rulebase()))
     return SeedResult(agent.seed, folder, records, seconds, episode_horizon(env))
 
 

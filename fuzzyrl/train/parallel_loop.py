@@ -195,6 +195,7 @@ def run_parallel_experiment(
     """
     from fuzzyrl.agents import AGENTS
     from fuzzyrl.io.atomic import atomic_write
+    from fuzzyrl.io.yaml_io import dump_rulebase
     from fuzzyrl.train.callbacks import write_csv
     from fuzzyrl.train.curves import plot_learning_curve
 
@@ -236,7 +237,7 @@ def run_parallel_experiment(
         seed_dir = folder / f"seed_{seed}"
         write_csv(seed_dir / "eval.csv", rows)
         for stem, rb in _named_rulebases(team).items():
-            atomic_write(seed_dir / f"{stem}.yaml", rb.dump())
+            atomic_write(seed_dir / f"{stem}.yaml", dump_rulebase(rb))
         curves.append([r["eval_reward_per_step"] for r in rows])
         summary[str(seed)] = {
             "steps": float(exp.total_steps),

@@ -14,9 +14,9 @@ A sweep file names an experiment file and the settings to vary, by dotted key in
     out: runs/garic_eta                 # as an experiment's: relative to the working directory;
                                         # default runs/<this file's stem>
 
-Every (point, seed) pair is a *trial* with a stable id (:func:`trial_id`, a hash of the point
-and the seed) and its own run folder ``OUT/trials/<id>/``, into which the experiment runner
-writes its run (:func:`fuzzyrl.train.experiment.run_experiment`: the experiment with the
+Every (point, seed) pair is a *trial* (:mod:`fuzzyrl.train.trials`) with a stable id (a hash of
+the point and the seed) and its own run folder ``OUT/trials/<id>/``, into which the experiment
+runner writes its run (:func:`fuzzyrl.train.experiment.run_experiment`: the experiment with the
 point's values, for the one seed). The trial's ``result.json`` — id, point, seed, the run's
 final metrics (an undefined one, NaN, as null) and, apart from them (they are the same wherever
 the trial runs, it is not), the wall time — is written atomically after everything else, and a
@@ -32,8 +32,8 @@ order, so the same sweep file always gives the same trials.
 
 Backends: ``local`` runs the trials in a :class:`~concurrent.futures.ProcessPoolExecutor`
 (spawn context); ``ray`` in a Ray Tune function trainable (:mod:`fuzzyrl.train.sweep_ray`,
-``pip install fuzzyrl[ray]``). Both call :func:`run_trial`, and the aggregate is built from the
-trials' ``result.json`` files alone, so both give the same files:
+``pip install fuzzyrl[ray]``). Both run a trial with :func:`fuzzyrl.train.trials.run_trial`, and
+the aggregate is built from the trials' ``result.json`` files alone, so both give the same files:
 
 * ``OUT/trials.csv`` — a row a trial: its id, the point, the seed and the final metrics;
 * ``OUT/summary.csv`` — a row a point: for each metric the mean over seeds and the half-width of
@@ -50,13 +50,11 @@ sweep file).
 from __future__ import annotations
 
 import csv
-import hashlib
 import io
 import itertools
 import json
 import math
 import os
-import shutil
 import sys
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
@@ -68,10 +66,20 @@ from typing import Any
 import numpy as np
 from ruamel.yaml.comments import CommentedMap, CommentedSeq
 
-from fuzzyrl.errors import FuzzyRLError, Location, Problem, RulebaseError, did_you_mean
+from fuzzyrl.errors import Location, Problem, RulebaseError, did_you_mean
 from fuzzyrl.io.atomic import atomic_write
 from fuzzyrl.io.yaml_io import DocumentReader, _is_number, read_document, type_name
 from fuzzyrl.train.callbacks import write_csv
+from fuzzyrl.train.trials import (
+    BackendError,
+    Trial,
+    file_digest,
+    progress_line,
+    read_result,
+    run_trial,
+    short_value,
+    trial_id,
+)
 
 SWEEP_KEYS = (
     "experiment",
@@ -91,13 +99,7 @@ DISTRIBUTIONS = ("uniform", "log_uniform", "choice")
 #: experiment keys a sweep sets itself (its seeds, and a run folder a trial).
 RESERVED = ("seeds", "out")
 
-RESULT = "result.json"
-
 Log = Callable[[str], None]
-
-
-class BackendError(FuzzyRLError, RuntimeError):
-    """A backend cannot run here (Ray not installed, or too old)."""
 
 
 @dataclass(frozen=True)
@@ -121,31 +123,6 @@ class Parameter:
             lo, hi = self.values
             return float(math.exp(rng.uniform(math.log(lo), math.log(hi))))
         return self.values[int(rng.integers(len(self.values)))]
-
-
-@dataclass(frozen=True)
-class Trial:
-    """One experiment run: a point of the search and a seed, into its own folder.
-
-    Plain data (strings, numbers, a dict) so that it pickles to a worker process or a Ray
-    trial unchanged.
-    """
-
-    id: str
-    point: dict[str, Any]
-    seed: int
-    experiment: str  #: absolute path of the experiment file
-    directory: str  #: absolute path of the trial's run folder
-
-    @property
-    def result_path(self) -> Path:
-        return Path(self.directory) / RESULT
-
-    def label(self) -> str:
-        """``key=value, ..., seed=s`` for progress lines."""
-        return ", ".join(
-            [*(f"{k}={_short(v)}" for k, v in self.point.items()), f"seed={self.seed}"]
-        )
 
 
 @dataclass(frozen=True)
@@ -189,21 +166,6 @@ class Sweep:
         return list(out.values())
 
 
-def trial_id(point: Mapping[str, Any], seed: int) -> str:
-    """A stable 12-hex-digit id of a (point, seed): the same wherever and whenever computed."""
-    text = json.dumps({"point": dict(point), "seed": int(seed)}, sort_keys=True)
-    return hashlib.sha256(text.encode("utf-8")).hexdigest()[:12]
-
-
-def file_digest(path: Path) -> str:
-    """SHA-256 of a file's bytes (hex)."""
-    return hashlib.sha256(path.read_bytes()).hexdigest()
-
-
-def _short(value: Any) -> str:
-    return f"{value:.4g}" if isinstance(value, float) else str(value)
-
-
 def _plain(value: Any) -> Any:
     """A YAML value as plain Python data (lists, dicts, str, int, float, bool, None)."""
     if isinstance(value, CommentedMap):
@@ -232,17 +194,6 @@ def _experiment_keys() -> tuple[str, ...]:
     return tuple(EXPERIMENT_KEYS)
 
 
-def _run_experiment(trial: Trial) -> tuple[dict[str, float], float]:
-    """Run the trial's seed of the experiment, with the point's values, into the trial's folder;
-    returns the run's final metrics and, apart (it differs from run to run), its wall time."""
-    from fuzzyrl.train.experiment import run_experiment
-
-    experiment = _load_experiment(Path(trial.experiment), trial.point)
-    metrics = dict(run_experiment(experiment, trial.seed, trial.directory, progress_bar=False))
-    seconds = metrics.pop("seconds", math.nan)
-    return {k: float(v) for k, v in metrics.items()}, float(seconds)
-
-
 def _returns_of(directory: Path) -> list[float]:
     """The episode returns of a finished run, in order, from its ``metrics.csv``
     (:class:`~fuzzyrl.train.callbacks.CSVLogger`); empty if it has none."""
@@ -251,43 +202,6 @@ def _returns_of(directory: Path) -> list[float]:
         return []
     with open(path, newline="") as fh:
         return [float(row["return"]) for row in csv.DictReader(fh) if row.get("return")]
-
-
-# -- trials ---------------------------------------------------------------------------------
-def read_result(trial: Trial) -> dict[str, Any] | None:
-    """The trial's ``result.json`` if the trial finished, else None."""
-    try:
-        result = json.loads(trial.result_path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
-    return result if isinstance(result, dict) and result.get("id") == trial.id else None
-
-
-def run_trial(trial: Trial) -> dict[str, Any]:
-    """Run one trial into its folder and return its result (what ``result.json`` holds).
-
-    A finished trial is not run again (its result is returned); an unfinished one starts from an
-    empty folder. ``result.json`` is written atomically after the run has written everything
-    else, so its presence means the whole run folder is complete.
-    """
-    done = read_result(trial)
-    if done is not None:
-        return done
-    directory = Path(trial.directory)
-    if directory.exists():
-        shutil.rmtree(directory)
-    directory.mkdir(parents=True)
-    metrics, seconds = _run_experiment(trial)
-    result = {
-        "id": trial.id,
-        "point": trial.point,
-        "seed": trial.seed,
-        "metrics": {k: None if math.isnan(v) else v for k, v in metrics.items()},  # JSON null
-        "seconds": seconds,
-        "experiment_sha256": file_digest(Path(trial.experiment)),
-    }
-    atomic_write(trial.result_path, json.dumps(result, indent=1) + "\n")
-    return result
 
 
 # -- backends -------------------------------------------------------------------------------
@@ -308,12 +222,6 @@ def run_local(trials: Sequence[Trial], workers: int, log: Log) -> dict[str, str]
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
     return failed
-
-
-def progress_line(done: int, total: int, trial: Trial, error: str | None) -> str:
-    """``[done/total] trial ID (point, seed) finished`` (or ``FAILED: error``)."""
-    status = "finished" if error is None else f"FAILED: {error}"
-    return f"[{done}/{total}] trial {trial.id} ({trial.label()}) {status}"
 
 
 # -- the sweep ------------------------------------------------------------------------------
@@ -446,7 +354,7 @@ def _table(summary: list[dict[str, Any]], keys: Sequence[str], metrics: list[str
     header = [*keys, "seeds", *(f"{m} (mean ± 95% CI)" for m in metrics)]
     body = [
         [
-            *(_short(row[k]) for k in keys),
+            *(short_value(row[k]) for k in keys),
             str(row["n_seeds"]),
             *(_mean_pm(row[f"{m}_mean"], row[f"{m}_ci95"]) for m in metrics),
         ]
@@ -481,7 +389,7 @@ def _plot_curves(path: Path, groups: Mapping[str, list[tuple[Trial, dict[str, An
         mean, std, count = curve_stats(runs)
         episode = np.arange(1, mean.size + 1)
         point = members[0][0].point
-        label = ", ".join(f"{k}={_short(v)}" for k, v in point.items())
+        label = ", ".join(f"{k}={short_value(v)}" for k, v in point.items())
         (line,) = ax.plot(episode, mean, label=f"{label} (n={len(runs)})")
         ax.fill_between(
             episode, mean - std, mean + std, where=count > 1, color=line.get_color(), alpha=0.2

@@ -3,7 +3,7 @@
 Ray is an optional extra (``pip install fuzzyrl[ray]``); this module is the only one that imports
 it, and only when a sweep runs on the ``ray`` backend.
 
-Each Tune trial runs :func:`fuzzyrl.train.sweep.run_trial` — the same function as the local
+Each Tune trial runs :func:`fuzzyrl.train.trials.run_trial` — the same function as the local
 backend, writing the same run folder and ``result.json`` — and reports the trial's final metrics
 to Tune with ``ray.tune.report`` (the function-trainable API of Ray ≥ 2.41). The sweep's
 aggregate is then built from the ``result.json`` files, not from Tune's results, so both backends
@@ -29,7 +29,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from fuzzyrl.train.sweep import BackendError, Trial, progress_line, run_trial
+from fuzzyrl.train.trials import BackendError, Trial, progress_line, run_trial
 
 #: the oldest Ray whose Tune has ``tune.report`` and ``tune.RunConfig``.
 MIN_RAY = (2, 41)

@@ -14,6 +14,7 @@ from envs.power_control import (
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents import agent_class
 from fuzzyrl.agents.acfrl import ACFRL, ACFRLConfig, TriangleGrid
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.train.loop import learn
 
 
@@ -102,7 +103,7 @@ def test_save_load_continues_exactly(tmp_path):
 
 def test_tuned_actor_backs_off_when_the_channel_is_bad():
     """The shipped tuned actor: for a large backlog the power rises, then falls with i."""
-    fis = load_rulebase(rulebase_path("power_control_actor_tuned")).compile()
+    fis = CompiledFIS(load_rulebase(rulebase_path("power_control_actor_tuned")))
     i = np.linspace(0.25, 8.0, 80)
     for b in (3.0, 10.0):  # the LARGE backlog label is full from 3 packets on
         p = fis(np.column_stack([np.full_like(i, b), i]))[:, 0]

@@ -9,6 +9,7 @@ from gymnasium import spaces
 
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents.fql import FQL, FQLConfig
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.train.loop import evaluate_policy, run
 
 #: two rules on one input: ŵ = (1 - x, x) on [0, 1]; candidates -1 and +1 (and a middle 0.5)
@@ -121,7 +122,7 @@ def test_learned_rulebase_holds_the_greedy_candidates():
     agent.q[:] = [[0.0, 1.0, 0.0], [0.0, 0.0, 0.0]]
     learned = agent.rulebase()
     assert [r.consequents[0].term for r in learned.rules] == ["half", "pos"]  # ties keep written
-    fis = learned.compile()
+    fis = CompiledFIS(learned)
     assert fis(np.array([[0.0]]))[0, 0] == pytest.approx(agent.predict(np.array([0.0]))[0])
 
 

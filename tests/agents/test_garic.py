@@ -20,6 +20,7 @@ from fuzzyrl.agents.garic import (
     mirror_map,
     trials_to_success,
 )
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.train.experiment import load_experiment, make_agent, run_seed
 from fuzzyrl.train.loop import episode_seed, run
 
@@ -64,7 +65,7 @@ def _states(n: int, rng: np.random.Generator) -> np.ndarray:
 @pytest.mark.parametrize("conjunction", ["softmin", "min"])
 def test_kernel_equals_the_engine_and_follows_in_place_updates(base, conjunction) -> None:
     rb = base.replace(operators=dataclasses.replace(base.operators, conjunction=conjunction))
-    fis = rb.compile()
+    fis = CompiledFIS(rb)
     kernel = _TriangleLMOMKernel.build(fis)
     assert kernel is not None
     rng = np.random.default_rng(0)
@@ -83,7 +84,7 @@ def test_kernel_equals_the_engine_and_follows_in_place_updates(base, conjunction
 
 def test_kernel_is_not_used_where_it_does_not_apply(base) -> None:
     rb = base.replace(operators=dataclasses.replace(base.operators, conjunction="product"))
-    assert _TriangleLMOMKernel.build(rb.compile()) is None
+    assert _TriangleLMOMKernel.build(CompiledFIS(rb)) is None
     agent = _agent(rb)
     obs = np.array([0.1, -0.2, 0.05, 0.3], np.float32)
     g = agent.fis.gradient(agent.inputs(obs)[None, :])

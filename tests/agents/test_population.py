@@ -17,6 +17,7 @@ from fuzzyrl.agents.garic import GARIC, GARICConfig, detune
 from fuzzyrl.agents.garic_population import GARICPopulation
 from fuzzyrl.agents.population import MemberDraws, MemberStreams
 from fuzzyrl.agents.prl import PerceptionQ, PerceptionQPopulation, PRLConfig
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.train.callbacks import Callback, CheckpointCallback, CSVLogger, StopOnThreshold
 from fuzzyrl.train.loop import learn, run
 
@@ -118,7 +119,7 @@ def test_garic_population_members_equal_the_single_agents(case):
     env = gym.make(CARTPOLE)
     pop = GARICPopulation(rb, env.observation_space, env.action_space, seeds=SEEDS, config=config)
     records = learn(pop, [gym.make(CARTPOLE) for _ in SEEDS], total_steps=STEPS)
-    start = rb.compile().params
+    start = CompiledFIS(rb).params
     for i, (single, single_records) in enumerate(_singles(GARIC, rb, CARTPOLE, config)):
         member = pop.members[i]
         _assert_same_run(records[i], member, single, single_records, ("aen_a", "aen_b", "aen_c"))

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from fuzzyrl import InputError, Operators, RuleBase, Term, Variable, load_rulebase, rulebase_path
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.fuzzy.rule_grammar import parse_rule
 
 
@@ -32,7 +33,7 @@ def _gap_rulebase(defuzzifier: str, default: float | None) -> RuleBase:
     "defuzzifier", ["centroid", "bisector", "mom", "som", "lom", "wavg", "wsum", "lmom"]
 )
 def test_no_rule_fired_gives_the_default_and_is_reported(defuzzifier):
-    fis = _gap_rulebase(defuzzifier, 0.25).compile()
+    fis = CompiledFIS(_gap_rulebase(defuzzifier, 0.25))
     ev = fis.evaluate([[1.0], [5.0], [9.0]])
     assert ev.fired[:, 0].tolist() == [True, False, True]
     assert ev.outputs[1, 0] == 0.25
@@ -44,17 +45,17 @@ def test_no_rule_fired_gives_the_default_and_is_reported(defuzzifier):
 def test_no_rule_fired_without_a_default_gives_the_range_midpoint():
     rb = _gap_rulebase("centroid", None)
     rb = rb.replace(outputs=(replace(rb.outputs[0], range=(-1.0, 3.0)),))
-    assert rb.compile()([5.0])[0] == 1.0
+    assert CompiledFIS(rb)([5.0])[0] == 1.0
 
 
 def test_no_rule_fired_has_zero_gradient():
-    g = _gap_rulebase("wavg", 0.25).compile().gradient([[5.0]])
+    g = CompiledFIS(_gap_rulebase("wavg", 0.25)).gradient([[5.0]])
     assert not g.fired[0, 0]
     assert not g.d_params.any() and not g.d_inputs.any()
 
 
 def test_inputs_outside_the_range_are_clipped():
-    fis = load_rulebase(rulebase_path("tipping")).compile()
+    fis = CompiledFIS(load_rulebase(rulebase_path("tipping")))
     inside = fis([[0.0, 10.0], [10.0, 3.0]])
     outside = fis([[-4.0, 17.0], [123.0, 3.0]])
     np.testing.assert_array_equal(outside, inside)
@@ -62,19 +63,19 @@ def test_inputs_outside_the_range_are_clipped():
 
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
 def test_non_finite_inputs_raise_input_error_naming_row_and_variable(bad):
-    fis = load_rulebase(rulebase_path("tipping")).compile()
+    fis = CompiledFIS(load_rulebase(rulebase_path("tipping")))
     with pytest.raises(InputError, match=r"'service'.*row 2"):
         fis([[1.0, 2.0], [3.0, 4.0], [5.0, bad]])
 
 
 def test_wrong_input_shape_raises_input_error():
-    fis = load_rulebase(rulebase_path("tipping")).compile()
+    fis = CompiledFIS(load_rulebase(rulebase_path("tipping")))
     with pytest.raises(InputError, match=r"\[B, 2\]"):
         fis([[1.0, 2.0, 3.0]])
 
 
 def test_single_state_is_a_batch_of_one():
-    fis = load_rulebase(rulebase_path("tipping")).compile()
+    fis = CompiledFIS(load_rulebase(rulebase_path("tipping")))
     single = fis([6.5, 9.8])
     assert single.shape == (1,)
     assert single[0] == fis([[6.5, 9.8]])[0, 0]
@@ -84,7 +85,7 @@ def test_single_state_is_a_batch_of_one():
 
 
 def test_params_updated_in_place_are_seen_and_written_back():
-    fis = load_rulebase(rulebase_path("tipping")).compile()
+    fis = CompiledFIS(load_rulebase(rulebase_path("tipping")))
     before = fis([[6.5, 9.8]])[0, 0]
     k = fis.param_names.index("tip.high.b")
     fis.params[k] = 20.0
@@ -92,4 +93,4 @@ def test_params_updated_in_place_are_seen_and_written_back():
     assert after < before
     rb = fis.to_rulebase()
     assert rb.variable("tip").term("high").params == (13.0, 20.0, 25.0)
-    assert rb.compile()([[6.5, 9.8]])[0, 0] == pytest.approx(after, abs=1e-12)
+    assert CompiledFIS(rb)([[6.5, 9.8]])[0, 0] == pytest.approx(after, abs=1e-12)

@@ -138,7 +138,7 @@ def finite_differences(fis: CompiledFIS, X: np.ndarray) -> tuple[np.ndarray, np.
 
 
 def assert_gradient_matches(rb: RuleBase, X: np.ndarray) -> None:
-    fis = rb.compile()
+    fis = CompiledFIS(rb)
     grad = fis.gradient(X)
     assert grad.fired.all(), "every row should fire a rule (else the test checks zeros)"
     np.testing.assert_allclose(grad.outputs, fis(X), rtol=0, atol=1e-12)
@@ -260,12 +260,12 @@ def test_piecewise_constant_defuzzifiers_have_no_gradient():
     for defuzzifier in ("bisector", "mom", "som", "lom"):
         rb = make_rulebase(31, ("gaussian",), ("triangle",), Operators(defuzzifier=defuzzifier))
         with pytest.raises(NotImplementedError, match=defuzzifier):
-            rb.compile().gradient(random_inputs(31))
+            CompiledFIS(rb).gradient(random_inputs(31))
 
 
 def test_out_of_range_inputs_have_zero_input_gradient():
     rb = make_rulebase(37, ("gaussian",), ("constant", "linear"), WAVG)
-    fis = rb.compile()
+    fis = CompiledFIS(rb)
     X = random_inputs(37, 2)
     X[0, 0] = -5.0  # below x0's range [0, 1]
     X[1, 1] = 9.0  # above x1's range [-2, 3]

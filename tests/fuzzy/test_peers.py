@@ -45,6 +45,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from fuzzyrl import Operators, Rule, RuleBase, Term, Variable, load_rulebase, rulebase_path
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.fuzzy.model import Antecedent, Consequent
 from fuzzyrl.io.skfuzzy_io import (
     simpful_outputs,
@@ -201,7 +202,7 @@ def skfuzzy_bisector_is_wrong(grid: np.ndarray, m: np.ndarray) -> bool:
 @given(rb=mamdani_rulebase(), seed=st.integers(0, 2**16))
 def test_grid_defuzzifiers_match_scikit_fuzzy_defuzz(rb: RuleBase, seed: int):
     X = inputs_for(rb, seed)
-    ev = rb.compile().evaluate(X)
+    ev = CompiledFIS(rb).evaluate(X)
     lo, hi = rb.outputs[0].range
     method = rb.operators.defuzzifier
     for b, x in enumerate(X):
@@ -260,7 +261,7 @@ def assert_close_to_peer(rb: RuleBase, X: np.ndarray, ours, peer: np.ndarray, to
 @given(rb=mamdani_rulebase(implications=("min",)), seed=st.integers(0, 2**16))
 def test_mamdani_matches_scikit_fuzzy_control_system(rb: RuleBase, seed: int):
     X = inputs_for(rb, seed, 4)
-    ours = rb.compile().evaluate(X)
+    ours = CompiledFIS(rb).evaluate(X)
     peer = skfuzzy_outputs(skfuzzy_simulation(rb, cache=False), X, rb.input_names, ["y"])
     assert_close_to_peer(rb, X, ours, peer, one_step)
     if rb.operators.defuzzifier in ("centroid", "bisector"):
@@ -275,7 +276,7 @@ def test_mamdani_matches_scikit_fuzzy_control_system(rb: RuleBase, seed: int):
 )
 def test_mamdani_centroid_matches_simpful(rb: RuleBase, seed: int):
     X = inputs_for(rb, seed, 4)
-    ours = rb.compile().evaluate(X)
+    ours = CompiledFIS(rb).evaluate(X)
     peer = simpful_outputs(to_simpful(rb), rb, X)
     assert_close_to_peer(rb, X, ours, peer, end_point_bound)
     # simpful's answer when no rule fires is 0
@@ -287,7 +288,7 @@ def test_shipped_tipping_matches_both_peers(resolution: int):
     rb = load_rulebase(rulebase_path("tipping"))
     rb = rb.replace(operators=Operators(**{**rb.operators.__dict__, "resolution": resolution}))
     X = np.array([[6.5, 9.8], [0.3, 0.1], [5.0, 5.0], [9.1, 2.2], [3.7, 8.4], [10.0, 0.0]])
-    ours = rb.compile().evaluate(X)
+    ours = CompiledFIS(rb).evaluate(X)
     assert ours.fired.all()
     sk = skfuzzy_outputs(skfuzzy_simulation(rb), X, rb.input_names, rb.output_names)
     sp = simpful_outputs(to_simpful(rb), rb, X)
@@ -305,7 +306,7 @@ def test_shipped_rulebases_as_mamdani_match_scikit_fuzzy(name: str):
     rb = load_rulebase(rulebase_path(name))
     rb = rb.replace(operators=Operators(resolution=201))
     X = inputs_for(rb, 5, 20)
-    ours = rb.compile().evaluate(X)
+    ours = CompiledFIS(rb).evaluate(X)
     sk = skfuzzy_outputs(skfuzzy_simulation(rb), X, rb.input_names, rb.output_names)
     assert ours.fired.sum() >= 5
     assert_close_to_peer(rb, X, ours, sk, one_step)
@@ -329,7 +330,7 @@ def tsk_rulebase(draw) -> RuleBase:
 @given(rb=tsk_rulebase(), seed=st.integers(0, 2**16))
 def test_zero_order_tsk_matches_simpful_sugeno(rb: RuleBase, seed: int):
     X = inputs_for(rb, seed)
-    ours = rb.compile().evaluate(X)
+    ours = CompiledFIS(rb).evaluate(X)
     assume(ours.fired.any())
     peer = simpful_outputs(to_simpful(rb), rb, X)
     lo, hi = rb.outputs[0].range
@@ -343,7 +344,7 @@ def test_shipped_tsk_rulebases_match_simpful_sugeno(name: str):
     rb = load_rulebase(rulebase_path(name))
     assert rb.operators.defuzzifier == "wavg"
     X = inputs_for(rb, 3, 25)
-    ours = rb.compile().evaluate(X)
+    ours = CompiledFIS(rb).evaluate(X)
     assert ours.fired.all()
     peer = simpful_outputs(to_simpful(rb), rb, X)
     np.testing.assert_allclose(ours.outputs, peer, rtol=0, atol=1e-9)

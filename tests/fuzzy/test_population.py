@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.fuzzy.model import Antecedent, Consequent, Operators, Rule, RuleBase, Term, Variable
 
 
@@ -54,7 +55,7 @@ CASES = [
 
 @pytest.mark.parametrize(("defuzzifier", "implication", "aggregation"), CASES)
 def test_population_rows_match_individual_evaluations(defuzzifier, implication, aggregation):
-    fis = _rulebase(defuzzifier, implication, aggregation).compile()
+    fis = CompiledFIS(_rulebase(defuzzifier, implication, aggregation))
     rng = np.random.default_rng(3)
     B = 7
     X = np.column_stack([rng.uniform(0, 10, B), rng.uniform(-1, 1, B)])
@@ -74,7 +75,7 @@ def test_population_rows_match_individual_evaluations(defuzzifier, implication, 
     [c for c in CASES if c[0] in ("centroid", "wavg", "wsum", "lmom")],
 )
 def test_population_gradients_match_individual_gradients(defuzzifier, implication, aggregation):
-    fis = _rulebase(defuzzifier, implication, aggregation).compile()
+    fis = CompiledFIS(_rulebase(defuzzifier, implication, aggregation))
     rng = np.random.default_rng(5)
     B = 5
     X = np.column_stack([rng.uniform(0, 10, B), rng.uniform(-1, 1, B)])
@@ -89,6 +90,6 @@ def test_population_gradients_match_individual_gradients(defuzzifier, implicatio
 def test_population_params_of_the_wrong_shape_are_refused():
     from fuzzyrl.errors import InputError
 
-    fis = _rulebase("centroid").compile()
+    fis = CompiledFIS(_rulebase("centroid"))
     with pytest.raises(InputError, match="params must be"):
         fis.evaluate(np.zeros((3, 2)), params=np.zeros((2, fis.params.size)))

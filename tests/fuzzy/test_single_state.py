@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from fuzzyrl import InputError, load_rulebase, rulebase_path
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.fuzzy.model import Antecedent, Consequent, Operators, Rule, RuleBase, Variable
 from tests.fuzzy.test_gradients import INPUT_FAMILIES, INPUT_RANGES, random_term
 
@@ -121,14 +122,14 @@ def assert_single_matches_batch(fis, X: np.ndarray, params=None) -> None:
 
 @pytest.mark.parametrize("name", SHIPPED)
 def test_shipped_rulebases_single_state_equals_batch(name):
-    fis = load_rulebase(rulebase_path(name)).compile()
+    fis = CompiledFIS(load_rulebase(rulebase_path(name)))
     assert_single_matches_batch(fis, states(fis.rulebase, 0))
 
 
 @pytest.mark.parametrize("kind", KINDS, ids=lambda k: "-".join(map(str, k[:1] + k[2:])))
 @pytest.mark.parametrize("seed", range(12))
 def test_random_rulebases_single_state_equals_batch(kind, seed):
-    fis = random_rulebase(seed, kind).compile()
+    fis = CompiledFIS(random_rulebase(seed, kind))
     X = states(fis.rulebase, seed)
     ev = fis.evaluate(X)
     assert ev.fired[:, 0].any()  # the comparison sees real outputs
@@ -136,7 +137,7 @@ def test_random_rulebases_single_state_equals_batch(kind, seed):
 
 
 def test_single_state_with_params_override():
-    fis = random_rulebase(4, KINDS[5]).compile()
+    fis = CompiledFIS(random_rulebase(4, KINDS[5]))
     X = states(fis.rulebase, 4, 10)
     theta = fis.params + np.random.default_rng(0).normal(0.0, 0.02, fis.params.size)
     assert not np.allclose(fis(X, params=theta), fis(X))
@@ -149,7 +150,7 @@ def test_single_state_with_params_override():
 
 
 def test_single_state_sees_params_updated_in_place():
-    fis = load_rulebase(rulebase_path("fql_cartpole")).compile()
+    fis = CompiledFIS(load_rulebase(rulebase_path("fql_cartpole")))
     x = np.array([0.01, -0.2, 0.03, 0.1])
     before = fis.evaluate(x)
     fis.params[fis.param_names.index("x.N.c")] = 1.0  # an input term
@@ -162,20 +163,20 @@ def test_single_state_sees_params_updated_in_place():
 
 @pytest.mark.parametrize("bad", [np.nan, np.inf, -np.inf])
 def test_single_state_non_finite_input_names_the_variable(bad):
-    fis = load_rulebase(rulebase_path("tipping")).compile()
+    fis = CompiledFIS(load_rulebase(rulebase_path("tipping")))
     for call in (fis, fis.evaluate, fis.strengths):
         with pytest.raises(InputError, match=r"input 'service' is .* in row 0"):
             call(np.array([3.0, bad]))
 
 
 def test_single_state_large_finite_inputs_are_clipped_not_rejected():
-    fis = load_rulebase(rulebase_path("tipping")).compile()
+    fis = CompiledFIS(load_rulebase(rulebase_path("tipping")))
     # their sum overflows to inf: the slow check finds them finite and they are clipped
     np.testing.assert_array_equal(fis(np.array([1e308, 1e308])), fis(np.array([10.0, 10.0])))
 
 
 def test_single_state_wrong_shape_raises():
-    fis = load_rulebase(rulebase_path("tipping")).compile()
+    fis = CompiledFIS(load_rulebase(rulebase_path("tipping")))
     with pytest.raises(InputError, match=r"\[B, 2\]"):
         fis(np.array([1.0, 2.0, 3.0]))
 
@@ -184,7 +185,7 @@ def test_single_state_wrong_shape_raises():
 def test_single_state_no_rule_fired_gives_the_default(defuzzifier):
     from tests.fuzzy.test_compiled import _gap_rulebase
 
-    fis = _gap_rulebase(defuzzifier, 0.25).compile()
+    fis = CompiledFIS(_gap_rulebase(defuzzifier, 0.25))
     ev = fis.evaluate(np.array([5.0]))
     assert not ev.fired[0, 0] and ev.no_rule_fired == 1
     assert ev.outputs[0, 0] == 0.25 == fis(np.array([5.0]))[0]

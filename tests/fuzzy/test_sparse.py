@@ -10,7 +10,7 @@ import pytest
 
 from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.fuzzy.model import Antecedent, Consequent, Operators, Rule, RuleBase, Term, Variable
-from fuzzyrl.fuzzy.sparse import SparsePlan, SparseStrengths
+from fuzzyrl.fuzzy.sparse import SparseStrengths
 
 
 def input_terms(n: int, shape: str, overlap: float) -> tuple[Term, ...]:
@@ -97,13 +97,13 @@ def rows(n_in: int, n_terms: int, seed: int, n: int = 150) -> np.ndarray:
 
 
 def dense_twin(rb: RuleBase) -> CompiledFIS:
-    fis = rb.compile()
+    fis = CompiledFIS(rb)
     fis._sparse = None
     return fis
 
 
 def assert_sparse_equals_dense(rb: RuleBase, X: np.ndarray, *, sparse: bool = True) -> None:
-    fis, dense = rb.compile(), dense_twin(rb)
+    fis, dense = CompiledFIS(rb), dense_twin(rb)
     got, want = fis.evaluate(X), dense.evaluate(X)
     assert isinstance(got.rule_strengths, SparseStrengths) == sparse
     assert isinstance(want.rule_strengths, np.ndarray)
@@ -147,8 +147,8 @@ def test_sparse_equals_dense_when_more_than_two_terms_fire(defuzzifier):
     # wide triangles: three terms an input at most points, 3^5 = 243 of 7776 rules a row
     rb = grid_rulebase(5, 6, defuzzifier, overlap=1.4, conjunction="product")
     X = rows(5, 6, 1, 60)
-    plan = rb.compile()._sparse
-    M = rb.compile().memberships(np.clip(X, 0, 1))
+    plan = CompiledFIS(rb)._sparse
+    M = CompiledFIS(rb).memberships(np.clip(X, 0, 1))
     assert plan.strengths(M).rules.shape[1] == 3**5
     assert_sparse_equals_dense(rb, X)
 
@@ -156,7 +156,7 @@ def test_sparse_equals_dense_when_more_than_two_terms_fire(defuzzifier):
 def test_gaussian_terms_take_the_dense_path():
     # every term is nonzero everywhere: all rules fire, the sparse path declines
     rb = grid_rulebase(4, 5, "centroid", shape="gaussian")
-    assert rb.compile()._sparse is not None
+    assert CompiledFIS(rb)._sparse is not None
     assert_sparse_equals_dense(rb, rows(4, 5, 2), sparse=False)
 
 
@@ -185,14 +185,13 @@ def test_rulebases_that_are_not_lookup_tables_have_no_sparse_plan(change):
         rules[1] = Rule(first.antecedents, rules[1].consequents)
     ops = Operators(conjunction="softmin" if change == "softmin" else "min", defuzzifier="wavg")
     rb = rb.replace(rules=tuple(rules), operators=ops)
-    assert SparsePlan.build(rb.compile()) is None
-    assert rb.compile()._sparse is None
+    assert CompiledFIS(rb)._sparse is None
     assert_sparse_equals_dense(rb, rows(4, 4, 4), sparse=False)
 
 
 def test_population_params_take_the_dense_path():
     rb = grid_rulebase(4, 5, "centroid")
-    fis = rb.compile()
+    fis = CompiledFIS(rb)
     X = rows(4, 5, 5, 40)
     theta = np.tile(fis.params, (len(X), 1))
     theta[:, -3:] += 0.01  # a consequent term moves
@@ -206,7 +205,7 @@ def test_population_params_take_the_dense_path():
 @pytest.mark.parametrize("defuzzifier", ["centroid", "wavg"])
 def test_gradients_stay_dense_and_agree_with_sparse_outputs(defuzzifier):
     rb = grid_rulebase(4, 4, defuzzifier, conjunction="product")
-    fis = rb.compile()
+    fis = CompiledFIS(rb)
     X = rows(4, 4, 6, 70)
     sparse_outputs = fis.evaluate(X)
     assert isinstance(sparse_outputs.rule_strengths, SparseStrengths)
@@ -219,7 +218,7 @@ def test_gradients_stay_dense_and_agree_with_sparse_outputs(defuzzifier):
 
 def test_dense_strengths_are_made_once_on_demand():
     rb = grid_rulebase(4, 5, "wavg")
-    ev = rb.compile().evaluate(rows(4, 5, 7))
+    ev = CompiledFIS(rb).evaluate(rows(4, 5, 7))
     candidates = ev.rule_strengths
     assert candidates.rules.shape == candidates.values.shape == (150, 16)
     first = ev.strengths

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from fuzzyrl import Operators, RulebaseError, Term, load_rulebase, rulebase_path
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.io.fll import dump_fll, load_fll
 
 DATA = Path(__file__).parent / "data"
@@ -22,9 +23,9 @@ def test_tipping_engine_is_the_shipped_tipping_rulebase():
     assert rb.rules == shipped.rules
     assert rb.operators == shipped.operators  # Centroid 25 (intervals) = resolution 26 (points)
     X = np.array([[6.5, 9.8], [2.0, 3.0], [9.0, 1.0]])
-    np.testing.assert_array_equal(rb.compile()(X), shipped.compile()(X))
+    np.testing.assert_array_equal(CompiledFIS(rb)(X), CompiledFIS(shipped)(X))
     # scikit-fuzzy's tutorial value is 19.85 for these inputs (see tests/fuzzy/test_peers.py)
-    assert rb.compile()([6.5, 9.8])[0] == pytest.approx(19.85, abs=0.05)
+    assert CompiledFIS(rb)([6.5, 9.8])[0] == pytest.approx(19.85, abs=0.05)
 
 
 def test_obstacle_avoidance_evaluates_to_the_closed_form():
@@ -38,9 +39,9 @@ def test_obstacle_avoidance_evaluates_to_the_closed_form():
     assert rb.outputs[0].default is None
     # obstacle 0.25: max(0.75 y, 0.25 (1 - y)), crossing at y = 0.25 (a grid point, so the
     # piecewise-linear set is exact): area 13/32, moment 97/384
-    assert rb.compile()([0.25])[0] == pytest.approx((97 / 384) / (13 / 32), abs=1e-12)
+    assert CompiledFIS(rb)([0.25])[0] == pytest.approx((97 / 384) / (13 / 32), abs=1e-12)
     # symmetric: obstacle on the right → steer left by as much
-    y = rb.compile()([[0.25], [0.75]])[:, 0]
+    y = CompiledFIS(rb)([[0.25], [0.75]])[:, 0]
     assert y[0] + y[1] == pytest.approx(1.0, abs=1e-12)
 
 
@@ -49,7 +50,7 @@ def test_takagi_sugeno_engine_evaluates_to_worked_numbers():
     assert rb.name == "Dimmer"
     assert rb.variable("power").term("HIGH") == Term("HIGH", "linear", (-0.5, 0.1, 0.9))
     assert rb.operators.conjunction == "product" and rb.operators.defuzzifier == "wavg"
-    fis = rb.compile()
+    fis = CompiledFIS(rb)
     # ambient 0.3: DARK 0.8 (HIGH = -0.5·0.3 + 0.1·0.4 + 0.9 = 0.79), MEDIUM 0.2 (0.5)
     assert fis([0.3, 0.4])[0] == pytest.approx(0.8 * 0.79 + 0.2 * 0.5, abs=1e-12)
     # ambient 0.7: MEDIUM 0.2 (0.5), BRIGHT 0.8 with weight 0.5 (0.25)

@@ -11,6 +11,7 @@ import skfuzzy as fuzz
 from skfuzzy import control as ctrl
 
 from fuzzyrl import Operators, RuleBase, RulebaseError, Term, Variable, load_rulebase, rulebase_path
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.fuzzy.rule_grammar import parse_rule
 from fuzzyrl.io.skfuzzy_io import (
     from_skfuzzy,
@@ -87,7 +88,7 @@ def test_round_trip_keeps_every_defuzzifier():
 def test_the_converted_system_computes_what_we_compute():
     rb = _every_shape()
     X = np.array([[-0.8, 1.0], [0.4, 5.5], [1.7, 9.0], [0.95, 3.3]])
-    ours = rb.compile()(X)
+    ours = CompiledFIS(rb)(X)
     theirs = skfuzzy_outputs(skfuzzy_simulation(rb), X, rb.input_names, rb.output_names)
     h = 1.0 / (rb.operators.resolution - 1)
     np.testing.assert_allclose(ours, theirs, rtol=0, atol=h)  # see tests/fuzzy/test_peers.py
@@ -123,7 +124,7 @@ def test_a_system_written_with_scikit_fuzzy_reads_back():
     sim.input["quality"] = 6.5
     sim.input["service"] = 9.8
     sim.compute()
-    assert rb.compile()([6.5, 9.8])[0] == pytest.approx(sim.output["tip"], abs=0.05)
+    assert CompiledFIS(rb)([6.5, 9.8])[0] == pytest.approx(sim.output["tip"], abs=0.05)
 
 
 @pytest.mark.parametrize(

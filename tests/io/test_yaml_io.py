@@ -351,7 +351,7 @@ def test_atomic_write_keeps_mode_and_leaves_no_temp(tmp_path: Path) -> None:
     path.write_text(COMMENTED)
     os.chmod(path, 0o640)
     rb = load_rulebase(path)
-    rb.with_term_params({("speed", "slow"): (0, 0, 4)}).dump(str(path))
+    dump_rulebase(rb.with_term_params({("speed", "slow"): (0, 0, 4)}), str(path))
     assert "slow: triangle 0 0 4" in path.read_text()
     assert stat.S_IMODE(path.stat().st_mode) == 0o640
     assert sorted(p.name for p in tmp_path.iterdir()) == ["base.yaml"]

@@ -12,6 +12,7 @@ import pytest
 from fuzzyrl import load_rulebase
 from fuzzyrl.cli import main
 from fuzzyrl.errors import RulebaseError
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.train.experiment import load_experiment
 
 GOOD = """\
@@ -212,7 +213,7 @@ def _same_run_folders(a: Path, b: Path, seeds) -> None:
             assert [float(v) for v in ra.values()] == pytest.approx(
                 [float(v) for v in rb.values()], rel=1e-9, abs=1e-9
             )
-        ta, tb = (load_rulebase(f / "tuned.yaml").compile() for f in (fa, fb))
+        ta, tb = (CompiledFIS(load_rulebase(f / "tuned.yaml")) for f in (fa, fb))
         assert ta.rulebase.rules == tb.rulebase.rules
         np.testing.assert_allclose(ta.params, tb.params, rtol=1e-9, atol=1e-9)
         names = sorted(p.name for p in (fa / "checkpoints").iterdir())

@@ -17,15 +17,8 @@ import pytest
 
 from fuzzyrl import cli
 from fuzzyrl.errors import RulebaseError
-from fuzzyrl.train.sweep import (
-    Parameter,
-    Sweep,
-    load_sweep,
-    mean_ci95,
-    read_result,
-    run_sweep,
-    trial_id,
-)
+from fuzzyrl.train.sweep import Parameter, Sweep, load_sweep, mean_ci95, run_sweep
+from fuzzyrl.train.trials import read_result, trial_id
 
 ROOT = Path(__file__).resolve().parents[2]
 
