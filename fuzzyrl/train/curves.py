@@ -1,8 +1,10 @@
-"""Learning-curve figures of a run folder (matplotlib, no display needed)."""
+"""Learning curves over seeds: their statistics, and the figure of a run folder (matplotlib, no
+display needed)."""
 
 from __future__ import annotations
 
 import io
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -12,19 +14,23 @@ from fuzzyrl.io.atomic import atomic_write
 
 
 def curve_stats(runs: Sequence[Sequence[float]]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Mean, standard deviation and number of runs per episode index.
+    """Median, 25th and 75th percentile over the runs, per episode index.
 
-    Runs of different lengths (a seed that stopped early) count only where they have a value.
+    A run shorter than the longest (a seed that stopped early, having succeeded) is carried at
+    its last value to the longest run's end, so every index has every run: the curve does not dip
+    when a seed that did well stops. Empty runs are left out; NaN values are ignored. The band
+    (percentiles interpolated linearly between the runs' values) never leaves the range of the
+    data at its index, so on a log axis it stays positive when the data are.
     """
-    n = max((len(r) for r in runs), default=0)
-    M = np.full((len(runs), n), np.nan)
-    for i, r in enumerate(runs):
-        M[i, : len(r)] = r
-    count = (~np.isnan(M)).sum(axis=0)
-    with np.errstate(invalid="ignore"):
-        mean = np.nanmean(M, axis=0) if n else np.zeros(0)
-        std = np.nanstd(M, axis=0) if n else np.zeros(0)
-    return mean, std, count
+    runs = [np.asarray(r, dtype=float) for r in runs if len(r)]
+    if not runs:
+        return np.zeros(0), np.zeros(0), np.zeros(0)
+    n = max(len(r) for r in runs)
+    M = np.stack([np.concatenate([r, np.full(n - len(r), r[-1])]) for r in runs])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # an index at which every run is NaN
+        q1, median, q3 = np.nanpercentile(M, [25, 50, 75], axis=0)
+    return median, q1, q3
 
 
 def plot_learning_curve(
@@ -34,22 +40,23 @@ def plot_learning_curve(
     title: str = "",
     log_y: bool = True,
 ) -> Path:
-    """Write a PNG of one curve per episode index: the mean over the runs, ± one std (shaded)
-    when there are several; returns the path."""
+    """Write a PNG of the runs' curve (one value an episode): the median over the runs and,
+    when there are several, their interquartile range shaded (see :func:`curve_stats`); on a log
+    axis when ``log_y`` and every value is positive. Returns the path."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    mean, std, count = curve_stats(runs)
-    x = np.arange(1, len(mean) + 1)
+    median, q1, q3 = curve_stats(runs)
+    x = np.arange(1, len(median) + 1)
     fig, ax = plt.subplots(figsize=(6.4, 4.0), dpi=100)
-    label = f"mean of {len(runs)} seeds" if len(runs) > 1 else "seed"
-    ax.plot(x, mean, marker="o", markersize=3, label=label)
+    label = f"median of {len(runs)} seeds" if len(runs) > 1 else "seed"
+    ax.plot(x, median, marker="o", markersize=3, label=label)
     if len(runs) > 1:
-        lo = np.maximum(mean - std, 1.0 if log_y else -np.inf)
-        ax.fill_between(x, lo, mean + std, alpha=0.25, label="± 1 std")
-    if log_y and len(mean) and np.nanmin(mean) > 0:
+        ax.fill_between(x, q1, q3, alpha=0.25, label="interquartile range")
+    values = np.concatenate([np.asarray(r, dtype=float) for r in runs]) if runs else np.zeros(0)
+    if log_y and values.size and np.nanmin(values) > 0:
         ax.set_yscale("log")
     ax.set_xlabel("episode (trial)")
     ax.set_ylabel(ylabel)

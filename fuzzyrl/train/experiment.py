@@ -38,7 +38,9 @@ Run folder (``out``)::
 
     config.yaml          the experiment file as it ran
     summary.json         per seed: episodes, steps, seconds, trials to success, last episode
-    learning_curve.png   episode length (or return) per episode, mean ± std over the seeds
+    learning_curve.png   episode length (or return) per episode: the median over the seeds and
+                         their interquartile range, a seed that stopped early (it succeeded,
+                         or spent its step budget in fewer episodes) carried at its last value
     seed_<s>/metrics.csv one row an episode (fuzzyrl.train.loop.EpisodeRecord)
     seed_<s>/agent.zip   the agent at the end (Learner.load continues it)
     seed_<s>/tuned.yaml  the learned rulebase

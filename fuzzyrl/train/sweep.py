@@ -38,7 +38,8 @@ the aggregate is built from the trials' ``result.json`` files alone, so both giv
 * ``OUT/trials.csv`` — a row a trial: its id, the point, the seed and the final metrics;
 * ``OUT/summary.csv`` — a row a point: for each metric the mean over seeds and the half-width of
   its 95 % confidence interval (Student t with n − 1 degrees of freedom), also printed as a table;
-* ``OUT/learning_curves.png`` — episode return per episode, mean ± std over the seeds, a line a
+* ``OUT/learning_curves.png`` — episode return per episode, the median over the seeds with
+  their interquartile range (a seed that stopped early carried at its last return), a line a
   point.
 
 A bad sweep file is reported like a bad rulebase: a :class:`~fuzzyrl.errors.RulebaseError` of
@@ -373,8 +374,9 @@ def _mean_pm(mean: float, half: float) -> str:
 
 
 def _plot_curves(path: Path, groups: Mapping[str, list[tuple[Trial, dict[str, Any]]]]) -> None:
-    """Episode return per episode, mean ± std over the seeds (those that ran that episode), a
-    line a point (:func:`fuzzyrl.train.curves.curve_stats`); skipped when no run logged any."""
+    """Episode return per episode, the median over the seeds with their interquartile range (a
+    seed that stopped early carried at its last return), a line a point
+    (:func:`fuzzyrl.train.curves.curve_stats`); skipped when no run logged any."""
     from matplotlib.figure import Figure
 
     from fuzzyrl.train.curves import curve_stats
@@ -386,19 +388,18 @@ def _plot_curves(path: Path, groups: Mapping[str, list[tuple[Trial, dict[str, An
         runs = [r for t, _ in members if (r := _returns_of(Path(t.directory)))]
         if not runs:
             continue
-        mean, std, count = curve_stats(runs)
-        episode = np.arange(1, mean.size + 1)
+        median, q1, q3 = curve_stats(runs)
+        episode = np.arange(1, median.size + 1)
         point = members[0][0].point
         label = ", ".join(f"{k}={short_value(v)}" for k, v in point.items())
-        (line,) = ax.plot(episode, mean, label=f"{label} (n={len(runs)})")
-        ax.fill_between(
-            episode, mean - std, mean + std, where=count > 1, color=line.get_color(), alpha=0.2
-        )
+        (line,) = ax.plot(episode, median, label=f"{label} (n={len(runs)})")
+        if len(runs) > 1:
+            ax.fill_between(episode, q1, q3, color=line.get_color(), alpha=0.2)
         drawn = True
     if not drawn:
         return
     ax.set_xlabel("episode")
-    ax.set_ylabel("episode return (mean ± std over seeds)")
+    ax.set_ylabel("episode return (median and interquartile range over seeds)")
     ax.legend(fontsize="small")
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=100)

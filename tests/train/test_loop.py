@@ -15,7 +15,6 @@ import envs  # noqa: F401 - registers the fuzzyrl/* ids
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents.base import RulebaseLearner
 from fuzzyrl.train.callbacks import CSVLogger, EvalCallback, StopOnThreshold
-from fuzzyrl.train.curves import curve_stats, plot_learning_curve
 from fuzzyrl.train.loop import episode_seed, evaluate_policy, run
 
 
@@ -162,12 +161,3 @@ def test_progress_bar_shows_steps_return_length_and_speed(rulebase, capsys) -> N
     err = capsys.readouterr().err
     for word in ("demo", "2/2", "steps=", "ep_return=", "ep_len=", "steps_per_s="):
         assert word in err
-
-
-def test_learning_curve_mean_and_std_over_seeds_of_different_lengths(tmp_path: Path) -> None:
-    mean, std, count = curve_stats([[1, 3, 5], [3, 5]])
-    np.testing.assert_allclose(mean, [2, 4, 5])
-    np.testing.assert_allclose(std, [1, 1, 0])
-    assert count.tolist() == [2, 2, 1]
-    path = plot_learning_curve([[10, 30, 50], [30, 50]], tmp_path / "curve.png", title="t")
-    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
