@@ -454,3 +454,15 @@ def test_nodes_added_after_loading_are_located_at_their_parent() -> None:
     doc["operators"]["added"] = "x"  # e.g. a sweep's override
     reader = DocumentReader("demo.yaml", COMMENTED, doc)
     assert str(reader.locate(("operators", "added"))) == "demo.yaml:18:1"
+
+
+def test_the_package_writes_a_tuned_rulebase_that_loads_back(tmp_path: Path) -> None:
+    import fuzzyrl
+
+    tuned = load_rulebase(rulebase_path("tipping")).with_term_params(
+        {("service", "poor"): (0.0, 0.0, 4.5)}
+    )
+    path = tmp_path / "tuned.yaml"
+    text = fuzzyrl.dump_rulebase(tuned, str(path))
+    assert path.read_text() == text == dump_rulebase(tuned)
+    assert fuzzyrl.load_rulebase(str(path)) == tuned
