@@ -21,7 +21,7 @@ import envs  # noqa: F401 - registers fuzzyrl/CartPoleContinuous-v0
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents import GARIC, GARICConfig
 from fuzzyrl.agents.garic_q import GARICQ, GARICQConfig, MultiGARICQ
-from fuzzyrl.train.loop import run
+from fuzzyrl.train.loop import learn
 
 OBS = ("x", "x_dot", "theta", "theta_dot")
 
@@ -73,7 +73,7 @@ def main() -> None:
         env_us = min(env_us, env_step_us(env, a.steps))
         for name, agent in agents.items():
             start = time.perf_counter()
-            run(agent, env, total_steps=a.steps, progress_bar=False)
+            learn(agent, env, total_steps=a.steps, progress_bar=False)
             best[name] = min(best[name], (time.perf_counter() - start) / a.steps * 1e6)
     base = best["GARIC"]
     print(

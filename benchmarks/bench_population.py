@@ -55,7 +55,7 @@ from fuzzyrl.agents.fql import FQL, FQLConfig, FQLPopulation
 from fuzzyrl.agents.garic import GARIC, GARICConfig, detune
 from fuzzyrl.agents.garic_population import GARICPopulation
 from fuzzyrl.agents.prl import PerceptionQ, PerceptionQPopulation, PRLConfig
-from fuzzyrl.train.loop import learn, run
+from fuzzyrl.train.loop import learn
 
 TOL = 1e-9
 
@@ -205,7 +205,7 @@ def bench(name: str, n_agents: int, steps: int, rounds: int) -> dict[str, Any]:
 
     def sequential() -> Callable[[], Any]:
         pairs = [(agent_cls(rb, *spaces, seed=s, config=config), gym.make(env_id)) for s in seeds]
-        return lambda: [(a, run(a, e, total_steps=steps, progress_bar=False)) for a, e in pairs]
+        return lambda: [(a, learn(a, e, total_steps=steps, progress_bar=False)) for a, e in pairs]
 
     def population(make_envs: Callable[[], Any]) -> Callable[[], Callable[[], Any]]:
         def prepare() -> Callable[[], Any]:

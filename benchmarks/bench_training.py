@@ -30,7 +30,7 @@ from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents import GARIC, GARICConfig
 from fuzzyrl.agents.base import RulebaseLearner
 from fuzzyrl.train.experiment import load_experiment
-from fuzzyrl.train.loop import run
+from fuzzyrl.train.loop import learn
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "garic_cartpole.yaml"
 
@@ -94,7 +94,7 @@ def end_to_end(agent_factory: Any, steps: int) -> float:
     env = _env(100_000)
     agent = agent_factory(env)
     start = time.perf_counter()
-    run(agent, env, total_steps=steps, progress_bar=False)
+    learn(agent, env, total_steps=steps, progress_bar=False)
     return steps / (time.perf_counter() - start)
 
 

@@ -43,7 +43,7 @@ WINDOW = 100
 #: values (the return of a never-ending episode, 1 / (1 - γ)) make every candidate get tried.
 FQL_CONFIG = FQLConfig(gamma=0.99, learning_rate=0.05, trace_decay=0.9, epsilon=0.0, q_init=100.0)
 #: the tabular baseline: same γ, optimistic start and exploration; a 3 x 3 x 6 x 6 grid (ours).
-TABULAR_CONFIG = TabularConfig(gamma=0.99, learning_rate=0.1, epsilon=0.0, q_init=100.0)
+TABULAR_CONFIG = TabularConfig(discount=0.99, learning_rate=0.1, epsilon=0.0, q_init=100.0)
 TABULAR_BINS = (3, 3, 6, 6)
 TABULAR_LOW = (-2.4, -2.0, -0.21, -2.0)
 TABULAR_HIGH = (2.4, 2.0, 0.21, 2.0)
@@ -92,7 +92,13 @@ def run_fql(seed: int, episodes: int, out: Path) -> Threshold:
 def run_tabular(seed: int, episodes: int, out: Path) -> Threshold:
     env = gym.make("CartPole-v1")
     grid = UniformDiscretizer(TABULAR_LOW, TABULAR_HIGH, TABULAR_BINS)
-    agent = QLearning(None, 2, seed=seed, config=TABULAR_CONFIG, discretizer=grid)
+    agent = QLearning(
+        env.observation_space,
+        env.action_space,
+        seed=seed,
+        config=TABULAR_CONFIG,
+        discretizer=grid,
+    )
     stop = Threshold()
     learn(agent, env, total_episodes=episodes, callback=stop)
     return stop

@@ -28,7 +28,7 @@ import numpy as np
 
 from fuzzyrl import dump_rulebase, load_rulebase, rulebase_path
 from fuzzyrl.agents.fql import FQL, FQLConfig
-from fuzzyrl.train.loop import evaluate_policy, run
+from fuzzyrl.train.loop import evaluate_policy, learn
 
 #: FQL's settings for this task (ours). Optimistic initial values (q = 50, above the discounted
 #: value of the +100 at the flag from any start) drive the exploration: every candidate looks
@@ -46,7 +46,7 @@ def run_seed(seed: int, episodes: int, n_eval: int, out: Path) -> tuple[float, f
         seed=seed,
         config=CONFIG,
     )
-    records = run(agent, env, total_episodes=episodes, progress_bar=False)
+    records = learn(agent, env, total_episodes=episodes, progress_bar=False)
     (out / "rulebases").mkdir(parents=True, exist_ok=True)
     dump_rulebase(agent.rulebase(), str(out / "rulebases" / f"fql_seed{seed}.yaml"))
     returns, _ = evaluate_policy(agent, env, n_episodes=n_eval)

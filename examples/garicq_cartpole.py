@@ -51,7 +51,7 @@ def run_one(method: str, seed: int, args: dict[str, Any]) -> dict[str, Any]:
     from fuzzyrl import load_rulebase, rulebase_path
     from fuzzyrl.agents import agent_class
     from fuzzyrl.agents.garic import detune, trials_to_success
-    from fuzzyrl.train.loop import run
+    from fuzzyrl.train.loop import learn
 
     env = gym.make("fuzzyrl/CartPoleContinuous-v0", max_episode_steps=args["horizon"])
     rb = detune(load_rulebase(rulebase_path("cartpole_garic")), seed)
@@ -69,13 +69,13 @@ def run_one(method: str, seed: int, args: dict[str, Any]) -> dict[str, Any]:
     agent = cls(rb, env.observation_space, env.action_space, seed, config, **extra)
     horizon = args["horizon"]
     start = time.perf_counter()
-    records = run(
+    records = learn(
         agent,
         env,
         total_steps=args["max_steps"],
         total_episodes=args["max_trials"],
         progress_bar=False,
-        callbacks=lambda state, rec: rec.failure or rec.length < horizon,
+        callback=lambda state, rec: rec.failure or rec.length < horizon,
     )
     return {
         "method": method,

@@ -26,6 +26,8 @@ from fuzzyrl.agents.garic import GARIC, GARICConfig
 from fuzzyrl.agents.garic_population import GARICPopulation
 from fuzzyrl.agents.garic_q import GARICQ, MultiGARICQ
 from fuzzyrl.agents.population import Population
+from fuzzyrl.agents.random_policy import RandomLearner
+from fuzzyrl.agents.tabular_q import QLambda, QLearning, Sarsa
 from fuzzyrl.agents.tileworld_agents import MACFRLTeam
 
 #: registry name → agent class.
@@ -76,6 +78,10 @@ register_agent(GARICQ)
 register_agent(MultiGARICQ)
 register_agent(MACFRLTeam)  # type: ignore[arg-type]  # a PettingZoo team (parallel_loop)
 register_agent(CoevolutionaryPRLTeam)  # type: ignore[arg-type]  # a PettingZoo team
+register_agent(QLearning)
+register_agent(Sarsa)
+register_agent(QLambda)
+register_agent(RandomLearner)
 register_population(FQLPopulation)
 register_population(GARICPopulation)
 

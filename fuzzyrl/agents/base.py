@@ -135,6 +135,10 @@ def _coerce(cls: type, key: str, field: dataclasses.Field, value: Any) -> Any:
             return tuple(value)
         return value
     want = type(default)
+    if want is tuple and isinstance(value, list | tuple):
+        if all(isinstance(v, int | float) and not isinstance(v, bool) for v in value):
+            return tuple(float(v) for v in value)
+        raise ConfigError(key, f"{cls.__name__}.{key} must be a list of numbers")
     if want is float and isinstance(value, int | float) and not isinstance(value, bool):
         return float(value)
     if want is int and isinstance(value, int) and not isinstance(value, bool):

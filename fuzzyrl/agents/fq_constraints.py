@@ -37,7 +37,7 @@ from typing import Any
 import numpy as np
 
 from fuzzyrl.agents.exploration import ExplorationConfig, greedy
-from fuzzyrl.agents.tabular import TableLearner
+from fuzzyrl.agents.tabular import TableConfig, TableLearner
 
 Array = np.ndarray
 
@@ -53,11 +53,11 @@ def info_constraint(obs: Any, info: dict[str, Any]) -> Array:
 
 
 @dataclass
-class FQConstraintsConfig(ExplorationConfig):
+class FQConstraintsConfig(ExplorationConfig, TableConfig):
     """Hyper-parameters of FQ-learning (Berenji 1994 gives none for this task: all ours)."""
 
     #: discount factor γ.
-    gamma: float = 0.9
+    discount: float = 0.9
     #: learning rate β.
     learning_rate: float = 0.5
     #: apply the fuzzy constraint (False: μ_C ≡ 1, the unconstrained learner).
@@ -69,33 +69,30 @@ class FQConstraints(TableLearner):
 
     Parameters
     ----------
-    n_states, n_actions
-        Size of the table (``n_states`` may be omitted with a discretiser).
-    seed
-        Seeds :attr:`rng`.
-    config
-        :class:`FQConstraintsConfig`.
+    observation_space, action_space, seed, config, discretizer
+        As for every :class:`~fuzzyrl.agents.tabular.TableLearner` (config:
+        :class:`FQConstraintsConfig`; a ``Discrete`` action space).
     constraint
         Where ``μ_C(x, ·)`` comes from (default :func:`info_constraint`).
-    discretizer
-        Maps a continuous observation to a state index.
     """
+
+    config_class = FQConstraintsConfig
 
     def __init__(
         self,
-        n_states: int | None,
-        n_actions: int,
+        observation_space: Any,
+        action_space: Any,
         seed: int = 0,
         config: FQConstraintsConfig | None = None,
         constraint: Constraint = info_constraint,
         discretizer: Any = None,
     ) -> None:
-        super().__init__(n_states, seed, discretizer)
-        self.config = config or FQConstraintsConfig()
-        self.n_actions = int(n_actions)
+        self.constraint = constraint
+        super().__init__(observation_space, action_space, seed, config, discretizer)
+
+    def _setup(self) -> None:
         self.FQ = np.zeros((self.n_states, self.n_actions))
         self.explorer = self.config.explorer()
-        self.constraint = constraint
         self._mu = np.ones(self.n_actions)  # μ_C(x, ·) of the state the learner is in
 
     def _membership(self, obs: Any, info: dict[str, Any]) -> Array:
@@ -122,7 +119,7 @@ class FQConstraints(TableLearner):
         c = self.config
         x, y, a = self.state(obs), self.state(next_obs), int(action)
         v_next = 0.0 if terminated else float(self.FQ[y].max())
-        target = min(float(reward) + c.gamma * v_next, float(self._mu[a]))
+        target = min(float(reward) + c.discount * v_next, float(self._mu[a]))
         self.FQ[x, a] += c.learning_rate * (target - self.FQ[x, a])
         self._mu = self._membership(next_obs, info)
 

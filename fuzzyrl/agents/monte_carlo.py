@@ -14,16 +14,17 @@ truncated returns (Monte Carlo cannot bootstrap): evaluate policies whose episod
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from fuzzyrl.agents.discretize import UniformDiscretizer
-from fuzzyrl.agents.td_prediction import Policy, PolicyEvaluator
+from fuzzyrl.agents.tabular import TableConfig
+from fuzzyrl.agents.td_prediction import PolicyEvaluator
 
 Array = np.ndarray
 
-__all__ = ["FirstVisitMC", "first_visit_returns"]
+__all__ = ["FirstVisitMC", "MCConfig", "first_visit_returns"]
 
 
 def first_visit_returns(
@@ -44,24 +45,24 @@ def first_visit_returns(
     return first, G[first]
 
 
+@dataclass
+class MCConfig(TableConfig):
+    """Hyper-parameters of first-visit Monte Carlo prediction."""
+
+    #: discount factor γ of the returns.
+    discount: float = 0.9
+
+
 class FirstVisitMC(PolicyEvaluator):
-    """First-visit MC estimates :attr:`V` ``[S]`` and :attr:`Q` ``[S, A]`` of ``policy``.
+    """First-visit MC estimates :attr:`V` ``[S]`` and :attr:`Q` ``[S, A]`` of ``policy``
+    (config: :class:`MCConfig`; a ``Discrete`` action space).
 
     ``V`` and ``Q`` are NaN where no return has been seen yet.
     """
 
-    def __init__(
-        self,
-        policy: Policy,
-        n_states: int | None,
-        n_actions: int,
-        seed: int = 0,
-        gamma: float = 0.9,
-        discretizer: UniformDiscretizer | None = None,
-    ) -> None:
-        super().__init__(policy, n_states, seed, discretizer)
-        self.gamma = float(gamma)
-        self.n_actions = int(n_actions)
+    config_class = MCConfig
+
+    def _setup(self) -> None:
         self.v_sum = np.zeros(self.n_states)
         self.v_count = np.zeros(self.n_states, dtype=np.int64)
         self.q_sum = np.zeros((self.n_states, self.n_actions))
@@ -91,11 +92,11 @@ class FirstVisitMC(PolicyEvaluator):
     def on_episode_end(self, terminated: bool, truncated: bool, info: dict[str, Any]) -> None:
         if not self._states:
             return
-        t, G = first_visit_returns(self._states, self._rewards, self.gamma)
+        t, G = first_visit_returns(self._states, self._rewards, self.config.discount)
         s = np.asarray(self._states)[t]
         np.add.at(self.v_sum, s, G)
         np.add.at(self.v_count, s, 1)
-        t, G = first_visit_returns(self._pairs, self._rewards, self.gamma)
+        t, G = first_visit_returns(self._pairs, self._rewards, self.config.discount)
         p = np.asarray(self._pairs)[t]
         np.add.at(self.q_sum.reshape(-1), p, G)
         np.add.at(self.q_count.reshape(-1), p, 1)

@@ -41,9 +41,7 @@ the numbers agree to ~1e-12, not bit for bit (the tests use 1e-9).
 
 from __future__ import annotations
 
-import copy
 import operator
-import time
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -55,8 +53,6 @@ from gymnasium import spaces
 from fuzzyrl.agents.base import LearnerConfig, RulebaseLearner
 from fuzzyrl.agents.exploration import UniformStream, boltzmann, epsilon_greedy
 from fuzzyrl.fuzzy.model import RuleBase
-from fuzzyrl.train.callbacks import Callback, as_callbacks
-from fuzzyrl.train.loop import EpisodeRecord, LoopState, episode_seed, make_progress_bar
 
 Array = np.ndarray
 M = TypeVar("M", bound=RulebaseLearner)
@@ -67,13 +63,14 @@ __all__ = ["MemberDraws", "MemberStreams", "Population", "Transition", "select"]
 @dataclass(frozen=True)
 class Transition:
     """One step of every member: states ``X[B, n_inputs]``, rewards, next states, and where the
-    episode terminated and where that was a failure (``[B]`` bool)."""
+    episode terminated, where that was a failure and where it was truncated (``[B]`` bool)."""
 
     X: Array
     rewards: Array
     X_next: Array
     terminated: Array
     failure: Array
+    truncated: Array | None = None
 
 
 class MemberDraws:
@@ -313,331 +310,8 @@ class Population(ABC, Generic[M]):
         are computed on to the end of :meth:`learn` (their results unused)."""
         return False
 
-    # -- training --------------------------------------------------------------------------------
-    def learn(
-        self,
-        envs: Any,
-        total_steps: int | None = None,
-        total_episodes: int | None = None,
-        progress_bar: bool = True,
-        callback: Any = None,
-        description: str | None = None,
-    ) -> list[list[EpisodeRecord]]:
-        """Train every member for ``total_steps`` more steps and/or ``total_episodes`` more
-        episodes (its own, whichever it reaches first), all together; returns each member's
-        episode records (as :func:`fuzzyrl.train.loop.run`).
-
-        Member ``i`` ends up as ``members[i].learn(env, total_steps, total_episodes,
-        callback=...)`` would have left it on its own env, and its callbacks see what they
-        would see there.
-
-        Parameters
-        ----------
-        envs
-            One single env a member (member ``i`` on ``envs[i]``), or a Gymnasium vector env
-            without autoreset (``AutoresetMode.DISABLED``, sub-env ``i`` for member ``i``) whose
-            ``reset(seed=[...], options={"reset_mask": mask})`` resets the masked sub-envs with
-            their own seeds, as ``SyncVectorEnv`` does.
-        total_steps, total_episodes
-            The budget of every member (at least one of them).
-        progress_bar
-            A tqdm bar over the steps (without ``total_steps``: over all members' episodes).
-        callback
-            As :func:`fuzzyrl.train.loop.learn`'s — one callback or a list
-            — called for every member (``state.agent`` is the member, ``state.env`` its env or
-            the vector env); or a list of ``n_agents`` lists, member ``i``'s callbacks the
-            ``i``-th (stateful ones — a :class:`~fuzzyrl.train.callbacks.CSVLogger`, a
-            :class:`~fuzzyrl.train.callbacks.CheckpointCallback` — want one a member). A
-            callback returning False stops that member, as it stops a single run.
-        description
-            The progress bar's label.
-
-        Members finish at different steps when a budget of episodes or a callback stops them.
-        A finished member is kept aside as a checkpoint keeps an agent (its arrays and scalars,
-        its generator's state, its counters: :class:`_Kept`) and put back at the end. Its row
-        leaves the batch where the learner can drop rows (:meth:`keep`; FQL) and the envs are
-        single ones; otherwise the batch computes it on, with its env, until the last member
-        is done — which, as the member is put back, changes nothing of it. Before a member's
-        callbacks run, its state is written into it (:meth:`sync`), so that they see (and
-        save) what the single agent would be at that episode's end.
-        """
-        if total_steps is None and total_episodes is None:
-            raise ValueError("give total_steps or total_episodes (or both)")
-        B = self.n_agents
-        driver = _VectorDriver(envs) if hasattr(envs, "num_envs") else _ListDriver(envs)
-        if driver.n != B:
-            raise ValueError(f"{driver.n} envs for {B} members")
-        cbs = _member_callbacks(callback, B)
-        step_cbs = [[cb for cb in c if cb.wants_steps] for c in cbs]
-        stepping = np.array([bool(c) for c in step_cbs])  # members with step callbacks
-        records: list[list[EpisodeRecord]] = [[] for _ in range(B)]
-        t0 = np.array([m.num_timesteps for m in self.members])
-        now = time.perf_counter()
-        states = [
-            LoopState(m, driver.env(i), records[i], total_steps, total_episodes, now, int(t0[i]))
-            for i, m in enumerate(self.members)
-        ]
-        bar = make_progress_bar(
-            progress_bar,
-            total_steps,
-            None if total_episodes is None else B * total_episodes,
-            description,
-        )
-        kept: dict[int, _Kept] = {}  # the finished members, as they finished
-        finished = np.full(B, total_steps == 0 or total_episodes == 0)
-        step = 0
-        begun = False
-        try:
-            for i, state in enumerate(states):
-                for cb in cbs[i]:
-                    cb.on_training_start(state)
-            if finished.all():
-                return records
-            live = np.arange(B)  # the members in the batch, one a row
-            self.batch = list(self.members)
-            self.begin()
-            begun = True
-            obs = driver.reset(live, self._episode_seeds(live))
-            X = self.inputs(obs)
-            self.start(live, X)
-            ret = np.zeros(B)
-            length = np.zeros(B, dtype=np.int64)
-            while True:
-                obs, rewards, terminated, truncated, failure = driver.step(self.act(X))
-                step += 1
-                ret += rewards
-                length += 1
-                X_next = self.inputs(obs)
-                self.observe(Transition(X, rewards, X_next, terminated, failure))
-                gone = finished[live]  # rows of finished members still computed
-                stop = np.zeros(len(live), dtype=bool)  # rows whose members finish now
-                for r in (stepping[live] & ~gone).nonzero()[0] if stepping.any() else ():
-                    i = live[r]
-                    self._counters(i, t0, step)
-                    stop[r] = any([cb.on_step(states[i]) is False for cb in step_cbs[i]])
-                if total_steps is not None and step >= total_steps:
-                    stop[:] = True
-                done = terminated | truncated
-                if not (done.any() or stop.any()):  # no episode ends: on to the next step
-                    if bar is not None:
-                        _advance(bar, 1 if total_steps is not None else 0, step, records, ())
-                    X = X_next
-                    continue
-                cut = stop & ~done & ~gone  # episodes cut by a member's budget or callback
-                ended = (done | cut).nonzero()[0]
-                if len(ended):
-                    self.end(ended)
-                mine = ended[~gone[ended]]  # the rows whose episodes count
-                for r in mine:
-                    i, m = live[r], self.batch[r]
-                    records[i].append(
-                        EpisodeRecord(
-                            episode=m.num_episodes,
-                            steps=int(t0[i]) + step,
-                            ret=float(ret[r]),
-                            length=int(length[r]),
-                            terminated=bool(terminated[r]),
-                            truncated=bool(truncated[r] or cut[r]),
-                            failure=bool(failure[r]),
-                            budget=bool(cut[r]),
-                            extra=self.metrics(r),
-                        )
-                    )
-                    m.num_episodes += 1
-                    if total_episodes is not None and len(records[i]) >= total_episodes:
-                        stop[r] = True
-                heard = [r for r in mine if cbs[live[r]] or stop[r]]  # callbacks, or finished
-                if heard:
-                    self.sync(np.array(heard))
-                for r in heard:
-                    i = live[r]
-                    self._counters(i, t0, step)
-                    for cb in cbs[i]:
-                        if cb.on_episode_end(states[i], records[i][-1]) is False:
-                            stop[r] = True
-                    if stop[r]:
-                        kept[i] = _Kept(self.members[i])
-                        finished[i] = True
-                if bar is not None:
-                    _advance(
-                        bar, 1 if total_steps is not None else len(mine), step, records, live[mine]
-                    )
-                ret[ended] = 0.0
-                length[ended] = 0
-                if finished.all():
-                    break
-                keep = ~finished[live]
-                if not keep.all() and driver.can_keep and self.keep(keep.nonzero()[0]):
-                    rows = keep.nonzero()[0]
-                    driver.keep(rows)
-                    live, ret, length, X_next = live[rows], ret[rows], length[rows], X_next[rows]
-                    ended = (np.cumsum(keep) - 1)[ended[keep[ended]]]  # as rows of the new batch
-                    self.batch = [self.members[i] for i in live]
-                if len(ended):
-                    X_start = self.inputs(driver.reset(ended, self._episode_seeds(live[ended])))
-                    X_next = X_next.copy()  # (the transition keeps its own)
-                    X_next[ended] = X_start
-                    self.start(ended, X_start)
-                X = X_next
-        finally:
-            if begun:
-                self.finish()
-            for i in range(B):
-                if i in kept:
-                    kept[i].restore()
-                else:
-                    self._counters(i, t0, step)
-            if bar is not None:
-                bar.close()
-            for i, state in enumerate(states):
-                for cb in cbs[i]:
-                    cb.on_training_end(state)
-        return records
-
-    def _counters(self, i: int, t0: Array, step: int) -> None:
-        """Member ``i``'s step counter after ``step`` steps of :meth:`learn`."""
-        self.members[i].num_timesteps = int(t0[i]) + step
-
-    def _episode_seeds(self, rows: Array) -> list[int]:
-        """The reset seeds of the next episodes of the members ``rows`` (indices of
-        :attr:`members`; as the single loop's)."""
-        return [episode_seed(self.members[i].seed, self.members[i].num_episodes) for i in rows]
-
 
 def _alike(a: RuleBase, b: RuleBase) -> bool:
     """``a`` and ``b`` are equal but for their terms' parameters."""
     params = {(v.name, t.name): t.params for v in (*b.inputs, *b.outputs) for t in v.terms}
     return a.with_term_params(params) == b
-
-
-def _member_callbacks(callback: Any, n: int) -> list[list[Callback]]:
-    """Every member's callbacks: a list of ``n`` lists, one a member, or the same for all."""
-    if (
-        isinstance(callback, list | tuple)
-        and len(callback) == n
-        and all(isinstance(c, list | tuple) for c in callback)
-    ):
-        return [as_callbacks(c) for c in callback]
-    return [as_callbacks(callback)] * n
-
-
-def _advance(
-    bar: Any, n: int, step: int, records: list[list[EpisodeRecord]], ended: Sequence[int] | Array
-) -> None:
-    """Move the progress bar on by ``n``; every 100 steps, show the episodes so far and the
-    mean return of those that just ended."""
-    bar.update(n)
-    if step % 100 == 0:
-        done = sum(len(r) for r in records)
-        shown = {"episodes": done}
-        if len(ended):
-            shown["ep_return"] = f"{np.mean([records[i][-1].ret for i in ended]):.4g}"
-        bar.set_postfix(shown, refresh=False)
-
-
-class _Kept:
-    """A finished member's state as a checkpoint keeps it (:meth:`RulebaseLearner.save
-    <fuzzyrl.agents.base.RulebaseLearner.save>`: arrays, scalars, generator state, counters), to put
-    back after the batch has gone on computing its row."""
-
-    def __init__(self, member: RulebaseLearner):
-        self.member = member
-        self.arrays = {k: np.array(v, copy=True) for k, v in member._arrays().items()}
-        self.scalars = copy.deepcopy(member._scalars())
-        self.rng = copy.deepcopy(member.rng.bit_generator.state)
-        self.counters = (member.num_timesteps, member.num_episodes)
-
-    def restore(self) -> None:
-        m = self.member
-        m._set_arrays(self.arrays)
-        m._set_scalars(self.scalars)
-        m.rng.bit_generator.state = self.rng
-        m.num_timesteps, m.num_episodes = self.counters
-
-
-class _ListDriver:
-    """One single env a member, stepped in turn."""
-
-    #: the batch may drop envs (:meth:`keep`).
-    can_keep = True
-
-    def __init__(self, envs: Sequence[Any]):
-        self.envs = list(envs)
-        self.n = len(self.envs)
-
-    def keep(self, rows: Array) -> None:
-        """Step (and reset) only the envs ``rows`` from now on."""
-        self.envs = [self.envs[r] for r in rows]
-        self.n = len(self.envs)
-
-    def env(self, i: int) -> Any:
-        """Member ``i``'s env."""
-        return self.envs[i]
-
-    def reset(self, rows: Array, seeds: list[int]) -> Array:
-        return np.array([self.envs[i].reset(seed=s)[0] for i, s in zip(rows, seeds, strict=True)])
-
-    def step(self, actions: Array) -> tuple[Array, Array, Array, Array, Array]:
-        obs, rewards, terminated, truncated, failure = [], [], [], [], []
-        for env, action in zip(self.envs, actions, strict=True):
-            o, r, te, tr, info = env.step(action)
-            obs.append(o)
-            rewards.append(r)
-            terminated.append(te)
-            truncated.append(tr)
-            failure.append(info.get("failure", te))
-        return (
-            np.array(obs),
-            np.array(rewards, dtype=np.float64),
-            np.array(terminated, dtype=bool),
-            np.array(truncated, dtype=bool),
-            np.array(failure, dtype=bool),
-        )
-
-
-class _VectorDriver:
-    """A Gymnasium vector env without autoreset, its sub-envs reset one by one with their seeds."""
-
-    #: a vector env steps all its sub-envs: the batch keeps every row.
-    can_keep = False
-
-    def __init__(self, env: Any):
-        from gymnasium.vector import AutoresetMode
-
-        mode = env.metadata.get("autoreset_mode")
-        if mode != AutoresetMode.DISABLED:
-            raise ValueError(
-                f"a population needs a vector env without autoreset (AutoresetMode.DISABLED), "
-                f"this one resets in mode {mode}: its sub-envs' new episodes would not start "
-                "from the members' own episode seeds"
-            )
-        self.vector_env = env
-        self.n = env.num_envs
-
-    def env(self, i: int) -> Any:
-        """What a member's callbacks see as its env: the vector env."""
-        return self.vector_env
-
-    def reset(self, rows: Array, seeds: list[int]) -> Array:
-        per_env: list[int | None] = [None] * self.n
-        for i, s in zip(rows, seeds, strict=True):
-            per_env[i] = s
-        mask = np.zeros(self.n, dtype=bool)
-        mask[rows] = True
-        obs, _ = self.vector_env.reset(seed=per_env, options={"reset_mask": mask})
-        return np.asarray(obs)[rows]
-
-    def step(self, actions: Array) -> tuple[Array, Array, Array, Array, Array]:
-        obs, rewards, terminated, truncated, info = self.vector_env.step(actions)
-        terminated = np.asarray(terminated, dtype=bool)
-        failure = terminated.copy()
-        if "failure" in info:
-            known = info.get("_failure", np.ones(self.n, dtype=bool))
-            failure[known] = np.asarray(info["failure"], dtype=bool)[known]
-        return (
-            np.asarray(obs),
-            np.asarray(rewards, dtype=np.float64),
-            terminated,
-            np.asarray(truncated, dtype=bool),
-            failure,
-        )

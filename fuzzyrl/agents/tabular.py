@@ -1,81 +1,82 @@
-"""What the table-based learners share: seeding, counters, observation → state index, ``learn``.
+"""What the table-based learners share: observation → state index, the table's size, persistence.
 
 The tabular learners (:mod:`~fuzzyrl.agents.tabular_q`, :mod:`~fuzzyrl.agents.td_prediction`,
-:mod:`~fuzzyrl.agents.monte_carlo`) have no rulebase, so they are not
-:class:`~fuzzyrl.agents.base.RulebaseLearner` subclasses; they speak the same hooks of
-:mod:`fuzzyrl.train.loop` (``on_episode_start``, ``act``, ``observe``, ``on_episode_end``,
-``episode_metrics``) and carry the counters and seed it reads, so the one episode loop runs them
-on any Gymnasium env. States are the env's ``Discrete`` observations, or the cells of a
-:class:`~fuzzyrl.agents.discretize.UniformDiscretizer` for a ``Box`` observation.
+:mod:`~fuzzyrl.agents.monte_carlo`, :mod:`~fuzzyrl.agents.fq_constraints`) have no rulebase; they
+are :class:`~fuzzyrl.agents.base.Learner` s built from the env's spaces. States are the env's
+``Discrete`` observations, or the cells of a :class:`~fuzzyrl.agents.discretize.UniformDiscretizer`
+over a ``Box`` observation (``bins`` cells a dimension, between the space's bounds or the config's
+``low``/``high`` where those are infinite).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
-import numpy as np
+from gymnasium import spaces
 
+from fuzzyrl.agents.base import Learner, LearnerConfig
 from fuzzyrl.agents.discretize import UniformDiscretizer
 
-__all__ = ["TableLearner"]
+__all__ = ["TableConfig", "TableLearner"]
 
 
-class TableLearner:
+@dataclass
+class TableConfig(LearnerConfig):
+    """How a table learner maps observations to states."""
+
+    #: cells a dimension of a ``Box`` observation (0: the observation is a ``Discrete`` index).
+    bins: int = 0
+    #: lower bounds of the cells of a ``Box`` observation (empty: the space's own).
+    low: tuple[float, ...] = ()
+    #: upper bounds of the cells (empty: the space's own).
+    high: tuple[float, ...] = ()
+
+
+class TableLearner(Learner):
     """Base of the table learners.
 
     Parameters
     ----------
-    n_states
-        Rows of the table (may be omitted with a discretiser: its number of cells).
-    seed
-        Seeds :attr:`rng`, the learner's only random source (and the loop's resets).
+    observation_space, action_space, seed, config
+        As for every :class:`~fuzzyrl.agents.base.Learner` (the config a :class:`TableConfig`).
     discretizer
-        Maps a continuous observation to a state index; ``None``: observations are indices.
+        Maps a continuous observation to a state index (default: from the config's ``bins``);
+        ``None`` with ``bins`` 0: observations are indices of a ``Discrete`` space.
     """
+
+    config_class = TableConfig
 
     def __init__(
         self,
-        n_states: int | None,
+        observation_space: Any,
+        action_space: Any,
         seed: int = 0,
+        config: TableConfig | None = None,
         discretizer: UniformDiscretizer | None = None,
     ) -> None:
-        if n_states is None:
-            if discretizer is None:
-                raise ValueError("give n_states or a discretizer")
-            n_states = discretizer.n_states
-        self.n_states = int(n_states)
+        config = self._resolve_config(config)
+        if discretizer is None and config.bins:
+            if not isinstance(observation_space, spaces.Box):
+                raise ValueError(f"bins: {config.bins} needs a Box observation space")
+            discretizer = UniformDiscretizer.from_space(
+                observation_space, config.bins, config.low or None, config.high or None
+            )
+        if discretizer is not None:
+            self.n_states = discretizer.n_states
+        elif isinstance(observation_space, spaces.Discrete):
+            self.n_states = int(observation_space.n)
+        else:
+            raise ValueError(
+                f"a table learner needs a Discrete observation space or bins (a discretiser), "
+                f"got {observation_space}"
+            )
         self.discretizer = discretizer
-        self.seed = int(seed)
-        self.rng = np.random.default_rng(self.seed)
-        self.num_timesteps = 0
-        self.num_episodes = 0
+        self.n_actions = int(action_space.n) if isinstance(action_space, spaces.Discrete) else 0
+        super().__init__(observation_space, action_space, seed=seed, config=config)
 
     def state(self, obs: Any) -> int:
         """The table row of an observation."""
         if self.discretizer is None:
             return int(obs)
         return int(self.discretizer(obs))
-
-    def on_episode_start(self, obs: Any, info: dict[str, Any]) -> None:
-        """A trial begins (nothing to do by default)."""
-
-    def on_episode_end(self, terminated: bool, truncated: bool, info: dict[str, Any]) -> None:
-        """The trial ended (nothing to do by default)."""
-
-    def episode_metrics(self) -> dict[str, float]:
-        """Per-episode values the loop records (none)."""
-        return {}
-
-    def learn(
-        self,
-        env: Any,
-        total_steps: int | None = None,
-        total_episodes: int | None = None,
-        progress_bar: bool = False,
-        callback: Callable[..., Any] | list[Callable[..., Any]] | None = None,
-    ) -> list:
-        """Run :func:`fuzzyrl.train.loop.run` on ``env``; returns its episode records."""
-        from fuzzyrl.train.loop import run
-
-        return run(self, env, total_steps, total_episodes, progress_bar, callback)

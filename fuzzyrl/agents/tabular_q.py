@@ -25,9 +25,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from fuzzyrl.agents.discretize import UniformDiscretizer
 from fuzzyrl.agents.exploration import ExplorationConfig
-from fuzzyrl.agents.tabular import TableLearner
+from fuzzyrl.agents.tabular import TableConfig, TableLearner
 
 Array = np.ndarray
 
@@ -35,11 +34,11 @@ __all__ = ["QLambda", "QLearning", "Sarsa", "TabularConfig", "TabularLearner"]
 
 
 @dataclass
-class TabularConfig(ExplorationConfig):
+class TabularConfig(ExplorationConfig, TableConfig):
     """Hyper-parameters of the tabular learners (the tutorial's typical ranges; values ours)."""
 
     #: discount factor γ ("typically 0.9–0.99").
-    gamma: float = 0.9
+    discount: float = 0.9
     #: learning rate α ("typically < 0.5").
     learning_rate: float = 0.1
     #: trace decay λ (Q(λ) only).
@@ -51,34 +50,32 @@ class TabularConfig(ExplorationConfig):
 class TabularLearner(TableLearner):
     """A table ``Q[n_states, n_actions]`` learned from transitions (the subclass's update).
 
-    Parameters
-    ----------
-    n_states, n_actions
-        Size of the table (``n_states`` may be omitted with a discretiser).
-    seed
-        Seeds :attr:`rng`, the learner's only random source (and the loop's resets).
-    config
-        :class:`TabularConfig`.
-    discretizer
-        Maps a continuous observation to a state index; ``None``: observations are indices.
+    Built as every table learner (:class:`~fuzzyrl.agents.tabular.TableLearner`) from a
+    ``Discrete`` action space and a :class:`TabularConfig`.
     """
 
+    config_class = TabularConfig
     #: whether the update needs the next action (chosen in :meth:`observe`, applied next).
     on_next_action: ClassVar[bool] = False
 
-    def __init__(
-        self,
-        n_states: int | None,
-        n_actions: int,
-        seed: int = 0,
-        config: TabularConfig | None = None,
-        discretizer: UniformDiscretizer | None = None,
-    ) -> None:
-        super().__init__(n_states, seed, discretizer)
-        self.config = config or TabularConfig()
-        self.Q = np.full((self.n_states, n_actions), float(self.config.q_init))
+    def _setup(self) -> None:
+        if not self.n_actions:
+            raise ValueError(f"{type(self).__name__} needs a Discrete action space")
+        self.Q = np.full((self.n_states, self.n_actions), float(self.config.q_init))
         self.explorer = self.config.explorer()
         self._next: tuple[int, int] | None = None  # (state, action) chosen for the next step
+
+    def _arrays(self) -> dict[str, Array]:
+        return {"Q": self.Q}
+
+    def _set_arrays(self, arrays: Any) -> None:
+        self.Q[:] = arrays["Q"]
+
+    def _scalars(self) -> dict[str, Any]:
+        return {"exploration": self.explorer.level}
+
+    def _set_scalars(self, scalars: Any) -> None:
+        self.explorer.level = float(scalars["exploration"])
 
     # -- hooks of the loop -----------------------------------------------------------------------
     def on_episode_start(self, obs: Any, info: dict[str, Any]) -> None:
@@ -127,11 +124,13 @@ class TabularLearner(TableLearner):
 
     def _target(self, r: float, s2: int, terminated: bool) -> float:
         """``r + γ max_b Q(s', b)`` (``r`` alone on termination)."""
-        return r if terminated else r + self.config.gamma * float(self.Q[s2].max())
+        return r if terminated else r + self.config.discount * float(self.Q[s2].max())
 
 
 class QLearning(TabularLearner):
     """Watkins's one-step Q-learning."""
+
+    name = "q_learning"
 
     def update(self, s: int, a: int, r: float, s2: int, a2: int | None, terminated: bool) -> None:
         self.Q[s, a] += self.config.learning_rate * (self._target(r, s2, terminated) - self.Q[s, a])
@@ -140,21 +139,31 @@ class QLearning(TabularLearner):
 class Sarsa(TabularLearner):
     """On-policy one-step SARSA."""
 
+    name = "sarsa"
+
     on_next_action = True
 
     def update(self, s: int, a: int, r: float, s2: int, a2: int | None, terminated: bool) -> None:
-        target = r if terminated else r + self.config.gamma * float(self.Q[s2, a2])
+        target = r if terminated else r + self.config.discount * float(self.Q[s2, a2])
         self.Q[s, a] += self.config.learning_rate * (target - self.Q[s, a])
 
 
 class QLambda(TabularLearner):
     """Watkins's Q(λ) with accumulating traces, cut after exploratory actions."""
 
+    name = "q_lambda"
     on_next_action = True
 
-    def __init__(self, *args: Any, **kwargs: Any) -> None:
-        super().__init__(*args, **kwargs)
+    def _setup(self) -> None:
+        super()._setup()
         self.e = np.zeros_like(self.Q)
+
+    def _arrays(self) -> dict[str, Array]:
+        return {**super()._arrays(), "e": self.e}
+
+    def _set_arrays(self, arrays: Any) -> None:
+        super()._set_arrays(arrays)
+        self.e[:] = arrays["e"]
 
     def on_episode_start(self, obs: Any, info: dict[str, Any]) -> None:
         super().on_episode_start(obs, info)
@@ -166,6 +175,6 @@ class QLambda(TabularLearner):
         self.e[s, a] += 1.0
         self.Q += self.config.learning_rate * delta * self.e
         if greedy_next:
-            self.e *= self.config.gamma * self.config.trace_decay
+            self.e *= self.config.discount * self.config.trace_decay
         else:
             self.e[:] = 0.0

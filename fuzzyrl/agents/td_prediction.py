@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 
 from fuzzyrl.agents.discretize import UniformDiscretizer
-from fuzzyrl.agents.tabular import TableLearner
+from fuzzyrl.agents.tabular import TableConfig, TableLearner
 
 Array = np.ndarray
 
@@ -33,11 +33,11 @@ __all__ = ["Policy", "PolicyEvaluator", "TDConfig", "TDPrediction"]
 
 
 @dataclass
-class TDConfig:
+class TDConfig(TableConfig):
     """Hyper-parameters of TD prediction (ours)."""
 
     #: discount factor γ.
-    gamma: float = 0.9
+    discount: float = 0.9
     #: learning rate α.
     learning_rate: float = 0.05
     #: trace decay λ (0: TD(0)).
@@ -47,37 +47,41 @@ class TDConfig:
 
 
 class PolicyEvaluator(TableLearner):
-    """A table learner that follows a given policy (the base of the prediction methods)."""
+    """A table learner that follows a given policy (the base of the prediction methods).
+
+    Parameters
+    ----------
+    policy
+        ``policy(obs, rng) -> action``.
+    observation_space, action_space, seed, config, discretizer
+        As for every :class:`~fuzzyrl.agents.tabular.TableLearner`.
+    """
 
     def __init__(
         self,
         policy: Policy,
-        n_states: int | None,
+        observation_space: Any,
+        action_space: Any,
         seed: int = 0,
+        config: TableConfig | None = None,
         discretizer: UniformDiscretizer | None = None,
     ) -> None:
-        super().__init__(n_states, seed, discretizer)
         self.policy = policy
+        super().__init__(observation_space, action_space, seed, config, discretizer)
 
     def act(self, obs: Any) -> Any:
         return self.policy(obs, self.rng)
 
-    predict = act
+    def predict(self, obs: Any, deterministic: bool = True) -> Any:
+        return self.act(obs)
 
 
 class TDPrediction(PolicyEvaluator):
-    """Tabular TD(λ) estimate :attr:`V` of the value of ``policy``."""
+    """Tabular TD(λ) estimate :attr:`V` of the value of ``policy`` (config: :class:`TDConfig`)."""
 
-    def __init__(
-        self,
-        policy: Policy,
-        n_states: int | None,
-        seed: int = 0,
-        config: TDConfig | None = None,
-        discretizer: UniformDiscretizer | None = None,
-    ) -> None:
-        super().__init__(policy, n_states, seed, discretizer)
-        self.config = config or TDConfig()
+    config_class = TDConfig
+
+    def _setup(self) -> None:
         if self.config.traces not in ("accumulating", "replacing"):
             raise ValueError(
                 f"traces must be 'accumulating' or 'replacing', not {self.config.traces!r}"
@@ -101,10 +105,10 @@ class TDPrediction(PolicyEvaluator):
         c = self.config
         s, s2 = self.state(obs), self.state(next_obs)
         v_next = 0.0 if terminated else self.V[s2]
-        delta = float(reward) + c.gamma * v_next - self.V[s]
+        delta = float(reward) + c.discount * v_next - self.V[s]
         if c.traces == "replacing":
             self.e[s] = 1.0
         else:
             self.e[s] += 1.0
         self.V += c.learning_rate * delta * self.e
-        self.e *= c.gamma * c.trace_decay
+        self.e *= c.discount * c.trace_decay

@@ -1,6 +1,7 @@
 """Experiment files: what ``fuzzyrl train EXPERIMENT.yaml`` runs, and the run folder it writes.
 
-An experiment file (YAML; every key but ``env``, ``agent`` and ``rulebase`` optional)::
+An experiment file (YAML; every key but ``env`` and ``agent`` optional, ``rulebase`` required by
+the agents built from one — :attr:`~fuzzyrl.agents.base.Learner.uses_rulebase`)::
 
     name: garic-cartpole                   # default: the file's stem
     env: fuzzyrl/CartPoleContinuous-v0     # a Gymnasium id (the fuzzyrl/* ids are registered)
@@ -9,7 +10,7 @@ An experiment file (YAML; every key but ``env``, ``agent`` and ``rulebase`` opti
     rulebase: rulebases/cartpole_garic.yaml   # relative to this file, else a shipped rulebase
     operators: {conjunction: min}          # override the rulebase's operators (an ablation)
     detune: {low: 0.02, high: 0.1}          # start from a seed-detuned copy (garic.detune)
-    config: {eta: 0.05, observation: [x, x_dot, theta, theta_dot]}   # the agent's config fields
+    config: {learning_rate: 0.05, observation: [x, x_dot, theta, theta_dot]}   # agent's config
     seeds: 3                               # a count (0, 1, 2) or a list of seeds
     n_agents: 3                            # train those seeds as one batched population (below)
     max_trials: 50                         # = total_episodes; or total_steps (or both), or
@@ -43,7 +44,7 @@ Run folder (``out``)::
                          or spent its step budget in fewer episodes) carried at its last value
     seed_<s>/metrics.csv one row an episode (fuzzyrl.train.loop.EpisodeRecord)
     seed_<s>/agent.zip   the agent at the end (Learner.load continues it)
-    seed_<s>/tuned.yaml  the learned rulebase
+    seed_<s>/tuned.yaml  the learned rulebase (agents built from one)
     seed_<s>/checkpoints/agent_ep<N>.zip, last.zip
 
 Every file is written atomically (:mod:`fuzzyrl.io.atomic`).
@@ -88,7 +89,7 @@ EXPERIMENT_KEYS = (
     "evaluate_every",
     "out",
 )
-_REQUIRED = ("env", "agent", "rulebase")
+_REQUIRED = ("env", "agent")
 _PERIOD_KEYS = ("episodes", "steps")
 _EVAL_KEYS = ("episodes", "steps", "n_episodes", "max_steps")
 
@@ -102,7 +103,7 @@ class Experiment:
     text: str
     env: str
     agent: str
-    rulebase: Path
+    rulebase: Path | None = None
     env_kwargs: dict[str, Any] = field(default_factory=dict)
     operators: dict[str, Any] = field(default_factory=dict)
     detune: dict[str, Any] | None = None
@@ -128,6 +129,8 @@ class Experiment:
         """The rulebase file, with the experiment's operator overrides."""
         from fuzzyrl import load_rulebase
 
+        if self.rulebase is None:
+            raise ValueError(f"{self.source}: no 'rulebase'")
         rb = load_rulebase(self.rulebase)
         if self.operators:
             rb = rb.replace(operators=dataclasses.replace(rb.operators, **self.operators))
@@ -209,7 +212,6 @@ def load_experiment(
         text=text,
         env=str(doc.get("env", "")),
         agent=str(doc.get("agent", "")),
-        rulebase=Path(),
     )
     _read_agent(chk, doc, exp)
     _read_rulebase(chk, doc, exp, Path(name).parent)
@@ -269,8 +271,25 @@ def _read_agent(chk: _Checker, doc: Any, exp: Experiment) -> None:
 
 
 def _read_rulebase(chk: _Checker, doc: Any, exp: Experiment, here: Path) -> None:
+    from fuzzyrl.agents import AGENTS
+
     value = doc.get("rulebase")
+    cls = AGENTS.get(exp.agent)
+    if cls is not None and getattr(cls, "uses_rulebase", True) and value is None:
+        chk.problems.append(
+            Problem(
+                Location(exp.source, 1, 1),
+                f"missing required key 'rulebase' (agent '{exp.agent}' is built from one)",
+            )
+        )
+        return
+    if value is None:
+        return
+    if cls is not None and not getattr(cls, "uses_rulebase", True):
+        chk.fail(("rulebase",), f"agent '{exp.agent}' takes no rulebase")
+        return
     if not isinstance(value, str):
+        chk.fail(("rulebase",), f"'rulebase' must be a string, got {type_name(value)}")
         return
     from fuzzyrl import rulebase_path
 
@@ -460,13 +479,14 @@ def seed_rulebase(exp: Experiment, seed: int, rulebase: RuleBase | None = None) 
 
 
 def make_agent(exp: Experiment, seed: int, env: Any) -> Any:
-    """The experiment's agent for one seed, on its (detuned) rulebase."""
+    """The experiment's agent for one seed (on its detuned rulebase, for an agent built from
+    one)."""
     from fuzzyrl.agents import AGENTS
 
     cls = AGENTS[exp.agent]
     config = cls.config_class.from_dict(exp.config)
-    rb = seed_rulebase(exp, seed)
-    return cls(rb, env.observation_space, env.action_space, seed=seed, config=config)
+    rb = seed_rulebase(exp, seed) if cls.uses_rulebase else None
+    return cls.build(env.observation_space, env.action_space, seed, config, rulebase=rb)
 
 
 def make_population(exp: Experiment, env: Any) -> Any:
@@ -517,20 +537,20 @@ def _callbacks(exp: Experiment, folder: Path) -> list[Any]:
 
 def run_seed(exp: Experiment, seed: int, folder: Path, progress_bar: bool = True) -> SeedResult:
     """Train one seed into ``folder`` (metrics.csv, agent.zip, tuned.yaml, checkpoints/)."""
-    from fuzzyrl.train.loop import run
+    from fuzzyrl.train.loop import learn
 
     folder = Path(folder)
     env = exp.make_env()
     try:
         agent = make_agent(exp, seed, env)
         start = time.perf_counter()
-        records = run(
+        records = learn(
             agent,
             env,
             total_steps=exp.total_steps,
             total_episodes=exp.total_episodes,
             progress_bar=progress_bar,
-            callbacks=_callbacks(exp, folder),
+            callback=_callbacks(exp, folder),
             description=f"{exp.name} seed {seed}",
         )
         return _seed_result(agent, env, folder, records, time.perf_counter() - start)
@@ -575,7 +595,8 @@ def _seed_result(
     from fuzzyrl.io.atomic import atomic_write
 
     agent.save(folder / "agent.zip")
-    atomic_write(folder / "tuned.yaml", dump_rulebase(agent.rulebase()))
+    for stem, rb in agent.rulebases().items():
+        atomic_write(folder / f"{stem}.yaml", dump_rulebase(rb))
     return SeedResult(agent.seed, folder, records, seconds, episode_horizon(env))
 
 

@@ -1,40 +1,76 @@
-"""The generic episode loop: drives any Gymnasium env with any :class:`~fuzzyrl.agents.base.Learner`.
+"""The one training loop: steps a batch of learners on their envs, with one set of callbacks.
 
-One step::
+One step of every row of the batch::
 
-    action = agent.act(obs)
-    next_obs, reward, terminated, truncated, info = env.step(action)
-    agent.observe(obs, action, reward, next_obs, terminated, truncated, info)
+    actions = batch.act(X)                                # one action a row
+    obs, rewards, terminated, truncated, ... = envs.step(actions)
+    batch.observe(Transition(X, rewards, X_next, terminated, failure, truncated))
 
-An episode ends when the env says ``terminated`` (an end of the MDP: a failure, a goal) or
-``truncated`` (a time limit: the success horizon of the cart-pole), as Gymnasium defines them;
-the agent is told which, in :meth:`~fuzzyrl.agents.base.Learner.observe` and
-:meth:`~fuzzyrl.agents.base.Learner.on_episode_end`. When the loop's own step budget runs out in
-the middle of an episode, that episode is recorded as truncated (``budget`` is True in its
-record) and the agent's ``on_episode_end`` is called with ``truncated=True``.
+What is a batch:
 
-Reproducibility: episode ``k`` of an agent with seed ``s`` is reset with
-:func:`episode_seed` ``(s, k)``, so a run depends on nothing but the seed and the counters, and
-an agent saved between episodes and loaded again continues exactly (same resets, same RNG
-state, same parameters).
+* one :class:`~fuzzyrl.agents.base.Learner` on one Gymnasium env — a batch of one;
+* one multi-agent learner (:attr:`~fuzzyrl.agents.base.Learner.multi_agent`) on one PettingZoo
+  ``ParallelEnv`` — a batch of one whose observations, actions and rewards are dicts keyed by
+  agent name; the episode ends when the env has no live agent left;
+* a :class:`~fuzzyrl.agents.population.Population` of independent members on a list of single
+  envs (one a member) or on a Gymnasium vector env without autoreset (sub-env ``i`` for member
+  ``i``) — a batch of ``n_agents`` rows.
+
+A single learner is driven through its hooks (``on_episode_start``, ``act``, ``observe``,
+``on_episode_end``); a population through its batch hooks (``begin``, ``start``, ``act``,
+``observe``, ``end``, ``sync``, ``keep``, ``finish``), which compute every row at once.
+
+Episodes end when the env says ``terminated`` (an end of the MDP: a failure, a goal) or
+``truncated`` (a time limit), as Gymnasium defines them. When the loop's own budget (or a
+callback returning False) stops a row in the middle of an episode, that episode is recorded as
+truncated (``budget`` is True in its record) and the learner's ``on_episode_end`` is called with
+``truncated=True`` — unless the loop is asked to leave it open (:meth:`Loop.run`
+``end_episodes=False``, a batch of one only), and the next :meth:`Loop.run` call continues it:
+the MAC-FRL protocol trains for some steps and then tests, without learning, on the steps that
+follow in the same world.
+
+Budgets are every member's own: ``total_steps`` more steps and/or ``total_episodes`` more
+episodes, whichever comes first. Member ``i`` of a population ends as the single learner of its
+seed would have on its own env, and its callbacks see what they would see there. A finished
+member is kept aside as a checkpoint keeps a learner and put back at the end; its row leaves the
+batch where the population can drop rows (``keep``) and the envs are single ones; otherwise the
+batch computes it on until the last member is done.
+
+Records: one :class:`EpisodeRecord` an episode, with the return (the sum over agents in a
+multi-agent env) and, in a multi-agent env, every agent's own return (``return_<agent>`` columns
+of ``metrics.csv``: a zero-sum game's record shows both sides).
+
+Reproducibility: episode ``k`` of a learner with seed ``s`` is reset with :func:`episode_seed`
+``(s, k)``, so a run depends on nothing but the seed and the counters, and a learner saved
+between episodes and loaded again continues exactly (same resets, same RNG state, same
+parameters). Evaluation (``learn=False``) resets with stream 1 and its own episode count.
 """
 
 from __future__ import annotations
 
+import copy
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
+from fuzzyrl.agents.base import Learner
+from fuzzyrl.agents.population import Population, Transition
 from fuzzyrl.train.callbacks import Callback, as_callbacks
 
-if TYPE_CHECKING:  # pragma: no cover
-    from fuzzyrl.agents.base import Learner
+Array = np.ndarray
+Callbacks = Callback | Callable[..., Any] | Iterable[Any] | None
 
-#: the progress bar is advanced every this many steps (tqdm's own cost stays negligible).
-_BAR_STRIDE = 500
+__all__ = [
+    "EpisodeRecord",
+    "Loop",
+    "LoopState",
+    "episode_seed",
+    "evaluate_policy",
+    "learn",
+]
 
 
 def episode_seed(seed: int, episode: int, stream: int = 0) -> int:
@@ -46,15 +82,17 @@ def episode_seed(seed: int, episode: int, stream: int = 0) -> int:
 class EpisodeRecord:
     """One finished episode: what ``metrics.csv`` holds a row of."""
 
-    episode: int  #: 0-based index of the episode in the agent's life
-    steps: int  #: the agent's total steps when the episode ended
-    ret: float  #: undiscounted return
+    episode: int  #: 0-based index of the episode in the learner's life
+    steps: int  #: the learner's total steps when the episode ended
+    ret: float  #: undiscounted return (summed over the agents of a multi-agent env)
     length: int
     terminated: bool
     truncated: bool
     failure: bool  #: ``info["failure"]`` when the env gives it, else ``terminated``
-    budget: bool = False  #: cut by the loop's step budget rather than by the env
-    extra: dict[str, float] = field(default_factory=dict)  #: the agent's episode metrics
+    budget: bool = False  #: cut by the loop's budget rather than by the env
+    extra: dict[str, float] = field(default_factory=dict)  #: the learner's episode metrics
+    #: every agent's own return, in a multi-agent env
+    agent_returns: dict[str, float] = field(default_factory=dict)
 
     def row(self) -> dict[str, Any]:
         out = {
@@ -67,13 +105,15 @@ class EpisodeRecord:
             "failure": int(self.failure),
             "budget": int(self.budget),
         }
+        out.update({f"return_{agent}": v for agent, v in self.agent_returns.items()})
         out.update(self.extra)
         return out
 
 
 @dataclass
 class LoopState:
-    """What callbacks see: the agent, the env, the records so far and the budget."""
+    """What callbacks see: the learner (a population's member), its env, its records so far and
+    the budget."""
 
     agent: Learner
     env: Any
@@ -89,145 +129,547 @@ class LoopState:
         return (self.agent.num_timesteps - self.start_steps) / elapsed if elapsed > 0 else 0.0
 
 
-def learn(
-    learner: Any,
-    env: Any,
-    total_steps: int | None = None,
-    total_episodes: int | None = None,
-    progress_bar: bool = True,
-    callback: Callback | Callable[..., Any] | Iterable[Any] | None = None,
-    description: str | None = None,
-) -> Any:
-    """Train ``learner`` (or a population) on ``env`` for a budget of steps and/or episodes;
-    return the episode records."""
-    from fuzzyrl.agents.population import Population
+# -- envs ---------------------------------------------------------------------------------------
+class _EnvList:
+    """One Gymnasium env a row, stepped in turn."""
 
-    if isinstance(learner, Population):
-        return learner.learn(env, total_steps, total_episodes, progress_bar, callback, description)
-    return run(learner, env, total_steps, total_episodes, progress_bar, callback, description)
+    can_keep = True  #: the batch may drop rows
+    agents: list[str] | None = None
+
+    def __init__(self, envs: Sequence[Any]):
+        self.envs = list(envs)
+        self.n = len(self.envs)
+        self.infos: list[dict[str, Any]] = [{}] * self.n
+
+    def env(self, i: int) -> Any:
+        return self.envs[i]
+
+    def keep(self, rows: Array) -> None:
+        self.envs = [self.envs[r] for r in rows]
+        self.n = len(self.envs)
+        self.infos = [self.infos[r] for r in rows]
+
+    def reset(self, rows: Array, seeds: list[int]) -> list[Any]:
+        obs = []
+        for i, s in zip(rows, seeds, strict=True):
+            o, self.infos[i] = self.envs[i].reset(seed=s)
+            obs.append(o)
+        return obs
+
+    def step(self, actions: Sequence[Any]) -> tuple[list[Any], Array, Array, Array, Array, Array]:
+        obs, rewards, terminated, truncated, failure = [], [], [], [], []
+        infos = self.infos = []
+        for env, action in zip(self.envs, actions, strict=True):
+            o, r, te, tr, info = env.step(action)
+            obs.append(o)
+            rewards.append(r)
+            terminated.append(te)
+            truncated.append(tr)
+            failure.append(info.get("failure", te))
+            infos.append(info)
+        rewards_ = np.array(rewards, dtype=np.float64)
+        return (
+            obs,
+            rewards_,
+            np.array(terminated, dtype=bool),
+            np.array(truncated, dtype=bool),
+            np.array(failure, dtype=bool),
+            rewards_[:, None],
+        )
 
 
-def run(
-    agent: Learner,
-    env: Any,
-    total_steps: int | None = None,
-    total_episodes: int | None = None,
-    progress_bar: bool = True,
-    callbacks: Callback | Callable[..., Any] | Iterable[Any] | None = None,
-    description: str | None = None,
-) -> list[EpisodeRecord]:
-    """Train ``agent`` on ``env`` for ``total_steps`` more steps and/or ``total_episodes`` more
-    episodes (whichever is reached first); return the records of the episodes run.
+class _VectorEnv:
+    """A Gymnasium vector env without autoreset, its sub-envs reset one by one with their seeds."""
 
-    A callback returning False (from ``on_step`` or ``on_episode_end``) stops the run after the
-    current step. The progress bar (tqdm) shows steps, the last episode's return and length and
-    the speed in steps per second.
+    can_keep = False  #: a vector env steps all its sub-envs: the batch keeps every row
+    agents: list[str] | None = None
+
+    def __init__(self, env: Any):
+        from gymnasium.vector import AutoresetMode
+
+        mode = env.metadata.get("autoreset_mode")
+        if mode != AutoresetMode.DISABLED:
+            raise ValueError(
+                f"a population needs a vector env without autoreset (AutoresetMode.DISABLED), "
+                f"this one resets in mode {mode}: its sub-envs' new episodes would not start "
+                "from the members' own episode seeds"
+            )
+        self.vector_env = env
+        self.n = env.num_envs
+        self.infos: list[dict[str, Any]] = [{}] * self.n
+
+    def env(self, i: int) -> Any:
+        return self.vector_env
+
+    def reset(self, rows: Array, seeds: list[int]) -> Array:
+        per_env: list[int | None] = [None] * self.n
+        for i, s in zip(rows, seeds, strict=True):
+            per_env[i] = s
+        mask = np.zeros(self.n, dtype=bool)
+        mask[rows] = True
+        obs, _ = self.vector_env.reset(seed=per_env, options={"reset_mask": mask})
+        return np.asarray(obs)[rows]
+
+    def step(self, actions: Any) -> tuple[Array, Array, Array, Array, Array, Array]:
+        obs, rewards, terminated, truncated, info = self.vector_env.step(np.asarray(actions))
+        terminated = np.asarray(terminated, dtype=bool)
+        failure = terminated.copy()
+        if "failure" in info:
+            known = info.get("_failure", np.ones(self.n, dtype=bool))
+            failure[known] = np.asarray(info["failure"], dtype=bool)[known]
+        rewards = np.asarray(rewards, dtype=np.float64)
+        return (
+            obs,
+            rewards,
+            terminated,
+            np.asarray(truncated, dtype=bool),
+            failure,
+            rewards[:, None],
+        )
+
+
+class _ParallelEnv:
+    """One PettingZoo ``ParallelEnv`` (a batch of one): dicts keyed by agent name for the learner,
+    one reward column an agent of ``possible_agents`` for the records."""
+
+    can_keep = False
+
+    def __init__(self, env: Any):
+        self.parallel_env = env
+        self.n = 1
+        self.agents = list(env.possible_agents)
+        self.infos: list[dict[str, Any]] = [{}]
+        #: the learner's view of the last step: rewards, terminations, truncations (dicts)
+        self.last: tuple[dict[str, Any], dict[str, Any], dict[str, Any]] = ({}, {}, {})
+
+    def env(self, i: int) -> Any:
+        return self.parallel_env
+
+    def reset(self, rows: Array, seeds: list[int]) -> list[Any]:
+        obs, self.infos[0] = self.parallel_env.reset(seed=seeds[0])
+        return [obs]
+
+    def step(self, actions: Sequence[Any]) -> tuple[list[Any], Array, Array, Array, Array, Array]:
+        obs, rewards, terminations, truncations, infos = self.parallel_env.step(actions[0])
+        self.infos[0] = infos
+        self.last = (rewards, terminations, truncations)
+        agent_rewards = np.array([[float(rewards.get(a, 0.0)) for a in self.agents]])
+        over = not self.parallel_env.agents
+        terminated = over and all(terminations.values())
+        return (
+            [obs],
+            agent_rewards.sum(axis=1),
+            np.array([terminated]),
+            np.array([over and not terminated]),
+            np.array([terminated]),
+            agent_rewards,
+        )
+
+
+def _is_parallel_env(env: Any) -> bool:
+    return hasattr(env, "possible_agents") and not hasattr(env, "num_envs")
+
+
+# -- a learner as a batch of one ------------------------------------------------------------------
+class _One:
+    """A single learner as a batch of one (its hooks called with the row's values)."""
+
+    can_drop_rows = False
+
+    def __init__(self, learner: Learner, envs: Any, learning: bool, deterministic: bool):
+        self.learner = learner
+        self.members = [learner]
+        self.batch = [learner]
+        self.envs = envs
+        self.learning = learning
+        self.deterministic = deterministic
+        self.multi_agent = learner.multi_agent
+        self._action: Any = None
+        #: how the episode ended, set by the loop before :meth:`end`
+        self.terminated = self.truncated = self.cut = False
+
+    def begin(self) -> None:
+        """Nothing to stack: the learner is its own state."""
+
+    finish = begin
+
+    def inputs(self, obs: Any) -> Any:
+        return obs
+
+    def start(self, rows: Array, X: Any) -> None:
+        if self.learning:
+            self.learner.on_episode_start(X[0], self.envs.infos[0])
+
+    def act(self, X: Any) -> list[Any]:
+        if self.learning:
+            self._action = self.learner.act(X[0])
+        else:
+            self._action = self.learner.predict(X[0], deterministic=self.deterministic)
+        return [self._action]
+
+    def observe(self, t: Transition) -> None:
+        if not self.learning:
+            return
+        if self.multi_agent:
+            rewards, terminations, truncations = self.envs.last
+        else:
+            rewards = t.rewards[0]
+            terminations, truncations = bool(t.terminated[0]), bool(t.truncated[0])
+        self.learner.observe(
+            t.X[0],
+            self._action,
+            rewards,
+            t.X_next[0],
+            terminations,
+            truncations,
+            self.envs.infos[0],
+        )
+
+    def end(self, rows: Array) -> None:
+        if not self.learning:
+            return
+        if not self.multi_agent:
+            self.learner.on_episode_end(self.terminated, self.truncated, self.envs.infos[0])
+            return
+        _, terminations, truncations = self.envs.last
+        if self.cut:  # by the loop's budget: a time limit for every agent still in
+            terminations = dict.fromkeys(self.envs.agents, False)
+            truncations = dict.fromkeys(self.envs.agents, True)
+        self.learner.on_episode_end(terminations, truncations, self.envs.infos[0])
+
+    def metrics(self, r: int) -> dict[str, float]:
+        return self.learner.episode_metrics() if self.learning else {}
+
+    def sync(self, rows: Array) -> None:
+        """The learner is always up to date."""
+
+    def keep(self, rows: Array) -> bool:
+        return False
+
+
+class _Kept:
+    """A finished member's state as a checkpoint keeps it (arrays, scalars, generator state,
+    counters), to put back after the batch has gone on computing its row."""
+
+    def __init__(self, member: Learner):
+        self.member = member
+        self.arrays = {k: np.array(v, copy=True) for k, v in member._arrays().items()}
+        self.scalars = copy.deepcopy(member._scalars())
+        self.rng = copy.deepcopy(member.rng.bit_generator.state)
+        self.counters = (member.num_timesteps, member.num_episodes)
+
+    def restore(self) -> None:
+        m = self.member
+        m._set_arrays(self.arrays)
+        m._set_scalars(self.scalars)
+        m.rng.bit_generator.state = self.rng
+        m.num_timesteps, m.num_episodes = self.counters
+
+
+@dataclass
+class _Open:
+    """The episodes in progress, carried from one :meth:`Loop.run` call to the next."""
+
+    X: Any
+    ret: Array
+    length: Array
+
+
+# -- the loop -----------------------------------------------------------------------------------
+class Loop:
+    """Steps a learner (or a population) on its env(s); keeps an unfinished episode between
+    :meth:`run` calls when asked to.
+
+    Parameters
+    ----------
+    learner
+        A :class:`~fuzzyrl.agents.base.Learner` or a :class:`~fuzzyrl.agents.population.Population`.
+    env
+        For a learner: its Gymnasium env, or its PettingZoo ``ParallelEnv`` (a multi-agent
+        learner). For a population: one single env a member, or a vector env without autoreset.
     """
-    if total_steps is None and total_episodes is None:
-        raise ValueError("give total_steps or total_episodes (or both)")
-    cbs = as_callbacks(callbacks)
-    step_goal = None if total_steps is None else agent.num_timesteps + int(total_steps)
-    episode_goal = None if total_episodes is None else agent.num_episodes + int(total_episodes)
-    state = LoopState(
-        agent, env, [], total_steps, total_episodes, time.perf_counter(), agent.num_timesteps
-    )
-    bar = make_progress_bar(progress_bar, total_steps, total_episodes, description)
-    for cb in cbs:
-        cb.on_training_start(state)
-    stop = False
-    try:
-        while not stop:
-            if episode_goal is not None and agent.num_episodes >= episode_goal:
-                break
-            if step_goal is not None and agent.num_timesteps >= step_goal:
-                break
-            record, stop = _episode(agent, env, state, cbs, step_goal, bar)
-            state.records.append(record)
-            if bar is not None:
-                bar.set_postfix(
-                    steps=agent.num_timesteps,
-                    ep_return=f"{record.ret:.4g}",
-                    ep_len=record.length,
-                    steps_per_s=f"{state.steps_per_second:.0f}",
-                    refresh=False,
+
+    def __init__(self, learner: Learner | Population, env: Any) -> None:
+        self.learner = learner
+        self.population = isinstance(learner, Population)
+        if self.population:
+            self.envs: Any = _VectorEnv(env) if hasattr(env, "num_envs") else _EnvList(env)
+            if self.envs.n != learner.n_agents:
+                raise ValueError(f"{self.envs.n} envs for {learner.n_agents} members")
+        elif learner.multi_agent:
+            if not _is_parallel_env(env):
+                raise ValueError(
+                    f"agent '{learner.name}' is multi-agent: it runs on a PettingZoo "
+                    f"ParallelEnv, not on a {type(env).__name__}"
                 )
-                if total_steps is None:
-                    bar.update(1)
-            for cb in cbs:
-                if cb.on_episode_end(state, record) is False:
-                    stop = True
-    finally:
-        for cb in cbs:
-            cb.on_training_end(state)
-        if bar is not None:
-            bar.close()
-    return state.records
+            self.envs = _ParallelEnv(env)
+        else:
+            if _is_parallel_env(env):
+                raise ValueError(
+                    f"agent '{learner.name}' is a single-agent learner: it runs on a Gymnasium "
+                    "env, not on a PettingZoo ParallelEnv"
+                )
+            self.envs = _EnvList([env])
+        self.evaluation_episodes = 0
+        #: the summed reward of every agent (a column each; one for a Gymnasium env) over the
+        #: steps of the last :meth:`run`, ``[rows, agents]``
+        self.rewards = np.zeros(
+            (self.envs.n, 1 if self.envs.agents is None else len(self.envs.agents))
+        )
+        self._open: _Open | None = None
+
+    @property
+    def members(self) -> list[Learner]:
+        return self.learner.members if self.population else [self.learner]
+
+    def _reset_seeds(self, rows: Array, learning: bool) -> list[int]:
+        if learning:
+            return [episode_seed(self.members[i].seed, self.members[i].num_episodes) for i in rows]
+        seeds = [
+            episode_seed(self.members[i].seed, self.evaluation_episodes + k, stream=1)
+            for k, i in enumerate(rows)
+        ]
+        self.evaluation_episodes += len(rows)
+        return seeds
+
+    def run(
+        self,
+        total_steps: int | None = None,
+        total_episodes: int | None = None,
+        progress_bar: bool = False,
+        callback: Callbacks = None,
+        description: str | None = None,
+        learn: bool = True,
+        deterministic: bool = True,
+        end_episodes: bool = True,
+    ) -> list[EpisodeRecord] | list[list[EpisodeRecord]]:
+        """Step for ``total_steps`` more steps and/or ``total_episodes`` more episodes (every
+        member's own, whichever it reaches first); return the records of the episodes that ended
+        (a list a member for a population).
+
+        Parameters
+        ----------
+        total_steps, total_episodes
+            The budget (at least one).
+        progress_bar
+            A tqdm bar over the steps (without ``total_steps``: over all members' episodes).
+        callback
+            One :class:`~fuzzyrl.train.callbacks.Callback` or function, or a list of them, for
+            every member (``state.agent`` is the member); or, for a population, a list of
+            ``n_agents`` lists, member ``i``'s callbacks the ``i``-th. A callback returning
+            False stops its member, as it stops a single run.
+        description
+            The progress bar's label.
+        learn
+            False: act with ``predict`` (``deterministic`` as given), learn nothing, leave the
+            learner's counters alone, reset with the evaluation stream (a single learner only).
+        end_episodes
+            False: leave the episode in progress open for the next call (a single learner only;
+            callbacks see no record of it).
+        """
+        if total_steps is None and total_episodes is None:
+            raise ValueError("give total_steps or total_episodes (or both)")
+        if self.population and (not learn or not end_episodes):
+            raise ValueError("a population learns, and ends its episodes, in every run")
+        batch: Any = (
+            self.learner if self.population else _One(self.learner, self.envs, learn, deterministic)
+        )
+        envs = self.envs
+        B = len(self.members)
+        cbs = _member_callbacks(callback, B)
+        step_cbs = [[cb for cb in c if cb.wants_steps] for c in cbs]
+        stepping = np.array([bool(c) for c in step_cbs])
+        records: list[list[EpisodeRecord]] = [[] for _ in range(B)]
+        t0 = np.array([m.num_timesteps for m in self.members])
+        e0 = np.array([m.num_episodes for m in self.members])
+        now = time.perf_counter()
+        states = [
+            LoopState(m, envs.env(i), records[i], total_steps, total_episodes, now, int(t0[i]))
+            for i, m in enumerate(self.members)
+        ]
+        tqdm_bar = _progress_bar(
+            progress_bar,
+            total_steps,
+            None if total_episodes is None else B * total_episodes,
+            description,
+        )
+        bar = None if tqdm_bar is None else _Bar(tqdm_bar, total_steps is not None, now)
+        self.rewards = np.zeros_like(self.rewards)
+        kept: dict[int, _Kept] = {}  # the finished members, as they finished
+        finished = np.full(B, total_steps == 0 or total_episodes == 0)
+        step = 0
+        begun = False
+        n_agents = self.rewards.shape[1]
+        try:
+            for i, state in enumerate(states):
+                for cb in cbs[i]:
+                    cb.on_training_start(state)
+            if finished.all():
+                return records if self.population else records[0]
+            live = np.arange(B)  # the members in the batch, one a row
+            batch.begin()
+            begun = True
+            if self._open is not None:
+                X, ret, length = self._open.X, self._open.ret, self._open.length
+                self._open = None
+            else:
+                X = batch.inputs(envs.reset(live, self._reset_seeds(live, learn)))
+                batch.start(live, X)
+                ret = np.zeros((B, n_agents))
+                length = np.zeros(B, dtype=np.int64)
+            while True:
+                obs, rewards, terminated, truncated, failure, agent_rewards = envs.step(
+                    batch.act(X)
+                )
+                step += 1
+                if learn and not self.population:
+                    self.learner.num_timesteps += 1  # as the learner's hooks may read it
+                ret += agent_rewards
+                self.rewards[live] += agent_rewards
+                length += 1
+                X_next = batch.inputs(obs)
+                batch.observe(Transition(X, rewards, X_next, terminated, failure, truncated))
+                gone = finished[live]  # rows of finished members still computed
+                stop = np.zeros(len(live), dtype=bool)  # rows whose members finish now
+                if learn and stepping.any():
+                    for r in (stepping[live] & ~gone).nonzero()[0]:
+                        i = live[r]
+                        self._counters(i, t0, step)
+                        stop[r] = any([cb.on_step(states[i]) is False for cb in step_cbs[i]])
+                if total_steps is not None and step >= total_steps:
+                    stop[:] = True
+                done = terminated | truncated
+                if not (done.any() or stop.any()):  # no episode ends: on to the next step
+                    if bar is not None:
+                        bar.step()
+                    X = X_next
+                    continue
+                if not end_episodes and not done.any():  # leave the episode open
+                    self._open = _Open(X_next, ret, length)
+                    break
+                cut = stop & ~done & ~gone  # episodes cut by a member's budget or callback
+                ended = (done | cut).nonzero()[0]
+                if not self.population:
+                    batch.terminated = bool(terminated[0])
+                    batch.truncated = bool(truncated[0] or cut[0])
+                    batch.cut = bool(cut[0])
+                if len(ended):
+                    batch.end(ended)
+                mine = ended[~gone[ended]]  # the rows whose episodes count
+                for r in mine:
+                    i, m = live[r], batch.batch[r]
+                    records[i].append(
+                        EpisodeRecord(
+                            episode=int(m.num_episodes if learn else e0[i] + len(records[i])),
+                            steps=int(t0[i]) + (step if learn else 0),
+                            ret=float(ret[r].sum()),
+                            length=int(length[r]),
+                            terminated=bool(terminated[r]),
+                            truncated=bool(truncated[r] or cut[r]),
+                            failure=bool(failure[r]),
+                            budget=bool(cut[r]),
+                            extra=batch.metrics(r),
+                            agent_returns=(
+                                {}
+                                if envs.agents is None
+                                else dict(zip(envs.agents, ret[r].tolist(), strict=True))
+                            ),
+                        )
+                    )
+                    if learn:
+                        m.num_episodes += 1
+                    if total_episodes is not None and len(records[i]) >= total_episodes:
+                        stop[r] = True
+                heard = [r for r in mine if cbs[live[r]] or stop[r]]  # callbacks, or finished
+                if heard:
+                    batch.sync(np.array(heard))
+                for r in heard:
+                    i = live[r]
+                    if learn:
+                        self._counters(i, t0, step)
+                    for cb in cbs[i]:
+                        if cb.on_episode_end(states[i], records[i][-1]) is False:
+                            stop[r] = True
+                    if stop[r]:
+                        if self.population:
+                            kept[i] = _Kept(self.members[i])
+                        finished[i] = True
+                if bar is not None:
+                    bar.step()
+                    bar.flush()
+                    if len(mine):
+                        bar.episodes(records, live[mine], step * len(live))
+                ret[ended] = 0.0
+                length[ended] = 0
+                if finished.all():
+                    break
+                keep = ~finished[live]
+                if not keep.all() and envs.can_keep and batch.keep(keep.nonzero()[0]):
+                    rows = keep.nonzero()[0]
+                    envs.keep(rows)
+                    live, ret, length = live[rows], ret[rows], length[rows]
+                    X_next = _take(X_next, rows)
+                    ended = (np.cumsum(keep) - 1)[ended[keep[ended]]]  # as rows of the new batch
+                    batch.batch = [self.members[i] for i in live]
+                if len(ended):
+                    X_start = batch.inputs(envs.reset(ended, self._reset_seeds(live[ended], learn)))
+                    X_next = _put(X_next, ended, X_start)
+                    batch.start(ended, X_start)
+                X = X_next
+        finally:
+            if begun:
+                batch.finish()
+            for i in range(B):
+                if i in kept:
+                    kept[i].restore()
+                elif learn:
+                    self._counters(i, t0, step)
+            if bar is not None:
+                bar.flush()
+                bar.bar.close()
+            for i, state in enumerate(states):
+                for cb in cbs[i]:
+                    cb.on_training_end(state)
+        return records if self.population else records[0]
+
+    def _counters(self, i: int, t0: Array, step: int) -> None:
+        """Member ``i``'s step counter after ``step`` steps of :meth:`run`."""
+        self.members[i].num_timesteps = int(t0[i]) + step
 
 
-def _episode(
-    agent: Learner,
+def _take(X: Any, rows: Array) -> Any:
+    return X[rows] if isinstance(X, np.ndarray) else [X[r] for r in rows]
+
+
+def _put(X: Any, rows: Array, values: Any) -> Any:
+    """``X`` with rows ``rows`` replaced by ``values`` (a copy: the transition keeps its own)."""
+    X = X.copy() if isinstance(X, np.ndarray) else list(X)
+    if isinstance(X, np.ndarray):
+        X[rows] = values
+    else:
+        for r, v in zip(rows, values, strict=True):
+            X[r] = v
+    return X
+
+
+def learn(
+    learner: Learner | Population,
     env: Any,
-    state: LoopState,
-    cbs: list[Callback],
-    step_goal: int | None,
-    bar: Any,
-) -> tuple[EpisodeRecord, bool]:
-    obs, info = env.reset(seed=episode_seed(agent.seed, agent.num_episodes))
-    agent.on_episode_start(obs, info)
-    ret, length, pending = 0.0, 0, 0
-    terminated = truncated = budget = stop = False
-    step_cbs = [cb for cb in cbs if cb.wants_steps]
-    while True:
-        action = agent.act(obs)
-        next_obs, reward, terminated, truncated, info = env.step(action)
-        agent.num_timesteps += 1
-        ret += float(reward)
-        length += 1
-        agent.observe(obs, action, reward, next_obs, terminated, truncated, info)
-        obs = next_obs
-        for cb in step_cbs:
-            if cb.on_step(state) is False:
-                stop = True
-        if bar is not None and state.total_steps is not None:
-            pending += 1
-            if pending == _BAR_STRIDE:
-                bar.update(pending)
-                pending = 0
-        if terminated or truncated:
-            break
-        if stop or (step_goal is not None and agent.num_timesteps >= step_goal):
-            truncated = budget = True
-            break
-    if bar is not None and pending:
-        bar.update(pending)
-    agent.on_episode_end(terminated, truncated, info)
-    record = EpisodeRecord(
-        episode=agent.num_episodes,
-        steps=agent.num_timesteps,
-        ret=ret,
-        length=length,
-        terminated=bool(terminated),
-        truncated=bool(truncated),
-        failure=bool(info.get("failure", terminated)),
-        budget=budget,
-        extra=agent.episode_metrics(),
-    )
-    agent.num_episodes += 1
-    return record, stop
-
-
-def make_progress_bar(
-    enabled: bool, total_steps: int | None, total_episodes: int | None, description: str | None
+    total_steps: int | None = None,
+    total_episodes: int | None = None,
+    progress_bar: bool = True,
+    callback: Callbacks = None,
+    description: str | None = None,
 ) -> Any:
-    """A tqdm bar over ``total_steps`` steps, else over ``total_episodes`` episodes (None if
-    not ``enabled``)."""
-    if not enabled:
-        return None
-    from tqdm.auto import tqdm
+    """Train ``learner`` (or a population) on ``env`` for ``total_steps`` more steps and/or
+    ``total_episodes`` more episodes, whichever comes first; return the episode records (a list
+    a member for a population). See :class:`Loop` and :meth:`Loop.run`.
 
-    if total_steps is not None:
-        return tqdm(total=total_steps, unit="step", desc=description, dynamic_ncols=True)
-    return tqdm(total=total_episodes, unit="ep", desc=description, dynamic_ncols=True)
+    Counters continue from where they are (a loaded learner resumes). Any callback returning
+    False stops training. The progress bar (tqdm) shows steps, the last episode's return and the
+    speed.
+    """
+    return Loop(learner, env).run(total_steps, total_episodes, progress_bar, callback, description)
 
 
 def evaluate_policy(
@@ -242,19 +684,78 @@ def evaluate_policy(
     Episode ``i`` is reset with :func:`episode_seed` ``(agent.seed, i, stream=1)``; an episode
     also ends after ``max_steps`` steps when given. The agent's counters are not changed.
     """
+    loop = Loop(agent, env)
     returns: list[float] = []
     lengths: list[int] = []
-    for i in range(n_episodes):
-        obs, _ = env.reset(seed=episode_seed(agent.seed, i, stream=1))
-        ret, length = 0.0, 0
-        while True:
-            obs, reward, terminated, truncated, _ = env.step(
-                agent.predict(obs, deterministic=deterministic)
-            )
-            ret += float(reward)
-            length += 1
-            if terminated or truncated or (max_steps is not None and length >= max_steps):
-                break
-        returns.append(ret)
-        lengths.append(length)
+    for _ in range(n_episodes):
+        (record,) = loop.run(
+            total_steps=max_steps, total_episodes=1, learn=False, deterministic=deterministic
+        )
+        returns.append(record.ret)
+        lengths.append(record.length)
     return returns, lengths
+
+
+def _member_callbacks(callback: Any, n: int) -> list[list[Callback]]:
+    """Every member's callbacks: a list of ``n`` lists, one a member, or the same for all."""
+    if (
+        isinstance(callback, list | tuple)
+        and len(callback) == n
+        and all(isinstance(c, list | tuple) for c in callback)
+    ):
+        return [as_callbacks(c) for c in callback]
+    return [as_callbacks(callback)] * n
+
+
+def _progress_bar(
+    enabled: bool, total_steps: int | None, total_episodes: int | None, description: str | None
+) -> Any:
+    """A tqdm bar over ``total_steps`` steps, else over ``total_episodes`` episodes (None if
+    not ``enabled``)."""
+    if not enabled:
+        return None
+    from tqdm.auto import tqdm
+
+    if total_steps is not None:
+        return tqdm(total=total_steps, unit="step", desc=description, dynamic_ncols=True)
+    return tqdm(total=total_episodes, unit="ep", desc=description, dynamic_ncols=True)
+
+
+class _Bar:
+    """The progress bar's updates: steps counted in strides (tqdm's own cost stays negligible),
+    the last episodes' mean return and length, the steps so far and the speed at most ten times
+    a second."""
+
+    STRIDE = 500
+
+    def __init__(self, bar: Any, by_steps: bool, start: float):
+        self.bar, self.by_steps, self.start = bar, by_steps, start
+        self.pending = 0
+        self.shown = start
+
+    def step(self) -> None:
+        if self.by_steps:
+            self.pending += 1
+            if self.pending == self.STRIDE:
+                self.flush()
+
+    def flush(self) -> None:
+        if self.pending:
+            self.bar.update(self.pending)
+            self.pending = 0
+
+    def episodes(self, records: list[list[EpisodeRecord]], ended: Array, steps: int) -> None:
+        if not self.by_steps:
+            self.bar.update(len(ended))
+        now = time.perf_counter()
+        if len(ended) and now - self.shown >= 0.1 or self.shown == self.start:
+            self.shown = now
+            last = [records[i][-1] for i in ended]
+            self.bar.set_postfix(
+                steps=steps,
+                episodes=sum(len(r) for r in records),
+                ep_return=f"{np.mean([r.ret for r in last]):.4g}",
+                ep_len=f"{np.mean([r.length for r in last]):.4g}",
+                steps_per_s=f"{steps / max(now - self.start, 1e-9):.0f}",
+                refresh=False,
+            )

@@ -5,6 +5,7 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 import pytest
+from gymnasium.spaces import Discrete
 
 import envs  # noqa: F401  (registers fuzzyrl/FuzzyNavigation-v0)
 from fuzzyrl.agents.fq_constraints import FQConstraints, FQConstraintsConfig
@@ -40,8 +41,12 @@ def trained():
     out = {}
     for use, load in CASES:
         env = gym.make("fuzzyrl/FuzzyNavigation-v0", load=load)
-        n_s, n_a = env.observation_space.n, env.action_space.n
-        agent = FQConstraints(n_s, n_a, seed=0, config=FQConstraintsConfig(use_constraint=use))
+        agent = FQConstraints(
+            env.observation_space,
+            env.action_space,
+            seed=0,
+            config=FQConstraintsConfig(use_constraint=use),
+        )
         learn(agent, env, total_episodes=600)
         out[use, load] = env, agent
     return out
@@ -83,8 +88,8 @@ def test_fq_values_are_capped_by_the_constraint(trained):
 
 
 def test_the_update_is_the_confluence_with_the_constraint():
-    cfg = FQConstraintsConfig(gamma=0.5, learning_rate=1.0)
-    agent = FQConstraints(2, 2, config=cfg)
+    cfg = FQConstraintsConfig(discount=0.5, learning_rate=1.0)
+    agent = FQConstraints(Discrete(2), Discrete(2), config=cfg)
     agent.on_episode_start(0, {"constraint": np.array([0.3, 1.0])})
     agent.FQ[1] = [0.8, 0.2]
     agent.observe(0, 0, 0.1, 1, False, False, {"constraint": np.array([1.0, 1.0])})

@@ -10,7 +10,7 @@ from gymnasium import spaces
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents.fql import FQL, FQLConfig
 from fuzzyrl.fuzzy.compiled import CompiledFIS
-from fuzzyrl.train.loop import evaluate_policy, run
+from fuzzyrl.train.loop import evaluate_policy, learn
 
 #: two rules on one input: ŵ = (1 - x, x) on [0, 1]; candidates -1 and +1 (and a middle 0.5)
 TWO_RULES = """
@@ -143,12 +143,12 @@ def test_a_loaded_agent_resumes_its_draws_exactly(tmp_path):
     for exploration in ("epsilon_greedy", "boltzmann"):
         cfg = FQLConfig(exploration=exploration, epsilon=0.3, q_init=100.0, learning_rate=0.05)
         whole = FQL(rb, env.observation_space, env.action_space, seed=5, config=cfg)
-        reference = run(whole, env, total_episodes=8, progress_bar=False)
+        reference = learn(whole, env, total_episodes=8, progress_bar=False)
         first = FQL(rb, env.observation_space, env.action_space, seed=5, config=cfg)
-        part1 = run(first, env, total_episodes=4, progress_bar=False)
+        part1 = learn(first, env, total_episodes=4, progress_bar=False)
         assert 0 < first.stream.pos < first.stream.block  # a block half used
         resumed = FQL.load(first.save(tmp_path / f"{exploration}.zip"))
-        part2 = run(resumed, env, total_episodes=4, progress_bar=False)
+        part2 = learn(resumed, env, total_episodes=4, progress_bar=False)
         assert [r.row() for r in part1 + part2] == [r.row() for r in reference]
         np.testing.assert_array_equal(resumed.q, whole.q)
         assert resumed.stream.pos == whole.stream.pos
@@ -168,7 +168,7 @@ def test_fql_balances_cartpole_v1():
     cfg = FQLConfig(gamma=0.99, learning_rate=0.05, trace_decay=0.9, epsilon=0.0, q_init=100.0)
     agent = FQL(rb, env.observation_space, env.action_space, seed=2, config=cfg)
     before, _ = evaluate_policy(agent, env, n_episodes=5)
-    run(agent, env, total_episodes=20, progress_bar=False)
+    learn(agent, env, total_episodes=20, progress_bar=False)
     after, _ = evaluate_policy(agent, env, n_episodes=5)
     assert np.mean(before) < 50 and np.mean(after) >= 475
 
@@ -178,7 +178,7 @@ def test_fql_solves_mountaincar_continuous():
     rb = load_rulebase(rulebase_path("fql_mountaincar"))
     cfg = FQLConfig(gamma=0.99, learning_rate=0.1, trace_decay=0.9, epsilon=0.0, q_init=50.0)
     agent = FQL(rb, env.observation_space, env.action_space, seed=0, config=cfg)
-    run(agent, env, total_episodes=30, progress_bar=False)
+    learn(agent, env, total_episodes=30, progress_bar=False)
     returns, lengths = evaluate_policy(agent, env, n_episodes=5)
     assert np.mean(returns) >= 90  # the flag (+100) reached in well under 999 steps
     assert max(lengths) < 200

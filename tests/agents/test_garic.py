@@ -22,7 +22,7 @@ from fuzzyrl.agents.garic import (
 )
 from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.train.experiment import load_experiment, make_agent, run_seed
-from fuzzyrl.train.loop import episode_seed, run
+from fuzzyrl.train.loop import episode_seed, learn
 
 OBS = ("x", "x_dot", "theta", "theta_dot")
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "garic_cartpole.yaml"
@@ -268,7 +268,7 @@ def test_mirror_tying_keeps_every_label_the_mirror_of_its_mirrors_changes(base) 
     for tying in (False, True):
         agent = _agent(rb, seed=2, trace=0.9, asn_perturbation="force", mirror_tying=tying)
         start = agent.fis.params.copy()
-        run(agent, _env(), total_steps=3_000, progress_bar=False)
+        learn(agent, _env(), total_steps=3_000, progress_bar=False)
         changes[tying] = agent.fis.params - start
         ze = agent.fis.rulebase.variable("force").term("ZE").params  # the start's
     names = list(agent.fis.param_names)

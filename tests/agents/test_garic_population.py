@@ -10,7 +10,7 @@ import envs  # noqa: F401 - registers the fuzzyrl/* ids
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents.garic import GARIC, GARICConfig, detune
 from fuzzyrl.agents.garic_population import GARICPopulation
-from fuzzyrl.train.loop import learn, run
+from fuzzyrl.train.loop import learn
 
 CARTPOLE = "fuzzyrl/CartPoleContinuous-v0"
 OBS = ("x", "x_dot", "theta", "theta_dot")
@@ -36,7 +36,7 @@ def test_members_equal_single_agents_with_the_force_perturbation_and_sigma_decay
     for i, seed in enumerate(SEEDS):
         env = gym.make(CARTPOLE)
         single = GARIC(rb, env.observation_space, env.action_space, seed=seed, config=config)
-        want = run(single, env, total_steps=STEPS, progress_bar=False)
+        want = learn(single, env, total_steps=STEPS, progress_bar=False)
         assert len(records[i]) == len(want) > 1
         for got, exp in zip(records[i], want, strict=True):
             assert got.row() == pytest.approx(exp.row(), rel=TOL, abs=TOL)

@@ -12,7 +12,7 @@ from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents import agent_class
 from fuzzyrl.agents.garic_q import GARICQ, GARICQConfig, MultiGARICQ
 from fuzzyrl.train.callbacks import Callback
-from fuzzyrl.train.loop import run
+from fuzzyrl.train.loop import learn
 
 OBS = ("x", "x_dot", "theta", "theta_dot")
 
@@ -141,7 +141,7 @@ def test_selection_concentrates_on_the_clearly_better_agent():
     society = [mirrored(rb, s) for s in (0.25, 0.5, 0.75, 1.0)]
     agent = GARICQ(rb, env.observation_space, env.action_space, 0, cfg, society=society)
     track = _Winners()
-    run(agent, env, total_steps=8000, progress_bar=False, callbacks=track)
+    learn(agent, env, total_steps=8000, progress_bar=False, callback=track)
     w = np.array(track.winners)
     assert (w[:1000] == 0).mean() < 0.5  # it starts undecided ...
     assert (w[7000:8000] == 0).mean() >= 0.9  # ... and after 7000 steps the tuned agent rules
@@ -152,10 +152,10 @@ def _run_resumed(cls, society, tmp_path):
     cfg = cls.config_class(observation=OBS, agents=3)
     rb = shipped("cartpole_garic")
     agent = cls(rb, env.observation_space, env.action_space, seed=3, config=cfg, society=society)
-    run(agent, env, total_episodes=3, progress_bar=False)
+    learn(agent, env, total_episodes=3, progress_bar=False)
     agent.save(tmp_path / "a.zip")
     loaded = cls.load(tmp_path / "a.zip")
-    tail = [run(a, env, total_episodes=2, progress_bar=False) for a in (agent, loaded)]
+    tail = [learn(a, env, total_episodes=2, progress_bar=False) for a in (agent, loaded)]
     return agent, loaded, tail
 
 
@@ -181,7 +181,7 @@ def test_only_the_winner_learns_in_garic_q_every_asn_in_multi_garic_q(name):
     for k in (1, 2):
         agent.fq(k)[:] = -5.0  # agent 0 wins every decision
     start = [m.fis.params.copy() for m in agent.members]
-    records = run(agent, env, total_steps=300, progress_bar=False)
+    records = learn(agent, env, total_steps=300, progress_bar=False)
     assert agent.wins.tolist() == [300, 0, 0]
     assert all(r.extra["share_0"] == 1.0 for r in records)
     moved = [not np.array_equal(m.fis.params, p) for m, p in zip(agent.members, start, strict=True)]

@@ -19,7 +19,7 @@ from fuzzyrl.agents.population import MemberDraws, MemberStreams
 from fuzzyrl.agents.prl import PerceptionQ, PerceptionQPopulation, PRLConfig
 from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.train.callbacks import Callback, CheckpointCallback, CSVLogger, StopOnThreshold
-from fuzzyrl.train.loop import learn, run
+from fuzzyrl.train.loop import learn
 
 SEEDS = [3, 8, 21]
 STEPS = 300
@@ -34,7 +34,7 @@ def _singles(cls, rulebase, env_id, config, steps=STEPS):
     for seed in SEEDS:
         env = gym.make(env_id)
         agent = cls(rulebase, env.observation_space, env.action_space, seed=seed, config=config)
-        out.append((agent, run(agent, env, total_steps=steps, progress_bar=False)))
+        out.append((agent, learn(agent, env, total_steps=steps, progress_bar=False)))
     return out
 
 
@@ -318,7 +318,7 @@ def test_fql_population_where_no_rule_fires(discrete):
     unfired = 0
     for i, seed in enumerate(SEEDS):
         single = _CountingFQL(rb, env.observation_space, env.action_space, seed=seed, config=config)
-        single_records = run(single, _Walk(discrete), total_steps=STEPS, progress_bar=False)
+        single_records = learn(single, _Walk(discrete), total_steps=STEPS, progress_bar=False)
         _assert_same_run(records[i], pop.members[i], single, single_records, ("q", "e"))
         unfired += single.unfired
     assert unfired > 10  # the gap was visited: the default (or a random) action was checked
@@ -384,7 +384,7 @@ def test_population_budgets_of_episodes_end_members_as_single_runs(budgets, kind
         batch = _cartpoles(kind)
         records = learn(pop, batch, total_steps=steps, total_episodes=episodes, progress_bar=False)
         for i, single in enumerate(singles):
-            want = run(single, gym.make("CartPole-v1"), steps, episodes, progress_bar=False)
+            want = learn(single, gym.make("CartPole-v1"), steps, episodes, progress_bar=False)
             _assert_same_member(pop.members[i], single, records[i], want)
     # the members finished at different steps: the batch went on past the first one, without
     # the finished members' rows where the envs are single ones (FQLPopulation.keep)
@@ -400,7 +400,7 @@ def test_garic_population_budget_of_episodes():
     records = learn(pop, [gym.make(CARTPOLE) for _ in SEEDS], total_episodes=4, progress_bar=False)
     for i, seed in enumerate(SEEDS):
         single = GARIC(rb, env.observation_space, env.action_space, seed=seed, config=config)
-        want = run(single, gym.make(CARTPOLE), total_episodes=4, progress_bar=False)
+        want = learn(single, gym.make(CARTPOLE), total_episodes=4, progress_bar=False)
         _assert_same_run(records[i], pop.members[i], single, want, ("aen_a", "aen_b", "aen_c"))
         np.testing.assert_allclose(pop.members[i].fis.params, single.fis.params, atol=TOL)
     assert len({m.num_timesteps for m in pop.members}) == len(SEEDS)
@@ -434,13 +434,13 @@ def test_population_callbacks_see_and_save_each_member_as_its_single_run(tmp_pat
     for i, seed in enumerate(SEEDS):
         single = _fql(seed)
         seen_before = len(seen)
-        want = run(
+        want = learn(
             single,
             gym.make("CartPole-v1"),
             1500,
             12,
             progress_bar=False,
-            callbacks=[*_member_callbacks(tmp_path / "single", seed), note],
+            callback=[*_member_callbacks(tmp_path / "single", seed), note],
         )
         along.append(seen[seen_before:])
         _assert_same_member(pop.members[i], single, records[i], want)
@@ -485,8 +485,8 @@ def test_a_step_callback_stops_one_member_mid_episode():
     )
     for i, seed in enumerate(SEEDS):
         single = _fql(seed)
-        want = run(
-            single, gym.make("CartPole-v1"), total_steps=200, progress_bar=False, callbacks=stop
+        want = learn(
+            single, gym.make("CartPole-v1"), total_steps=200, progress_bar=False, callback=stop
         )
         _assert_same_member(pop.members[i], single, records[i], want)
     assert pop.members[1].num_timesteps == 37 and records[1][-1].budget

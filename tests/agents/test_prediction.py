@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from gymnasium.spaces import Discrete
 
 from fuzzyrl.agents.dp import policy_evaluation
-from fuzzyrl.agents.monte_carlo import FirstVisitMC, first_visit_returns
+from fuzzyrl.agents.monte_carlo import FirstVisitMC, MCConfig, first_visit_returns
 from fuzzyrl.agents.td_prediction import TDConfig, TDPrediction
 from fuzzyrl.train.loop import learn
 
@@ -33,7 +34,7 @@ def test_first_visit_returns_count_only_first_visits():
 
 
 def test_first_visit_mc_estimates_v_and_q_of_the_random_policy(worked_example, worked_env, v_coin):
-    mc = FirstVisitMC(coin, 4, 2, seed=0, gamma=0.9)
+    mc = FirstVisitMC(coin, Discrete(4), Discrete(2), seed=0, config=MCConfig(discount=0.9))
     learn(mc, worked_env, total_episodes=2000)
     np.testing.assert_allclose(mc.V[:3], v_coin[:3], atol=0.01)
     ex = worked_example
@@ -47,15 +48,20 @@ def test_first_visit_mc_estimates_v_and_q_of_the_random_policy(worked_example, w
     ("lam", "traces"), [(0.0, "accumulating"), (0.8, "accumulating"), (0.8, "replacing")]
 )
 def test_td_prediction_converges_to_v_of_the_random_policy(worked_env, v_coin, lam, traces):
-    cfg = TDConfig(gamma=0.9, learning_rate=0.02, trace_decay=lam, traces=traces)
-    td = TDPrediction(coin, 4, seed=1, config=cfg)
+    cfg = TDConfig(discount=0.9, learning_rate=0.02, trace_decay=lam, traces=traces)
+    td = TDPrediction(coin, Discrete(4), Discrete(2), seed=1, config=cfg)
     learn(td, worked_env, total_episodes=2000)
     np.testing.assert_allclose(td.V[:3], v_coin[:3], atol=0.01)
     assert td.V[3] == 0.0
 
 
 def test_td_lambda_one_step_updates_by_hand():
-    td = TDPrediction(coin, 3, config=TDConfig(gamma=0.5, learning_rate=0.5, trace_decay=1.0))
+    td = TDPrediction(
+        coin,
+        Discrete(3),
+        Discrete(2),
+        config=TDConfig(discount=0.5, learning_rate=0.5, trace_decay=1.0),
+    )
     td.V[:] = [0.0, 2.0, 4.0]
     td.observe(0, 0, 1.0, 1, False, False, {})  # δ = 1 + 1 - 0 = 2: V0 += 0.5·2·1
     assert td.V.tolist() == [1.0, 2.0, 4.0]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 import pytest
+from gymnasium.spaces import Discrete
 
 from fuzzyrl.agents.discretize import UniformDiscretizer
 from fuzzyrl.agents.tabular_q import QLambda, QLearning, Sarsa, TabularConfig
@@ -14,17 +15,17 @@ from fuzzyrl.train.loop import learn
 @pytest.mark.parametrize("exploration", ["epsilon_greedy", "boltzmann"])
 def test_q_learning_with_exploration_recovers_q_star(worked_example, worked_env, exploration):
     cfg = TabularConfig(
-        gamma=0.9, learning_rate=0.2, exploration=exploration, epsilon=0.3, temperature=0.5
+        discount=0.9, learning_rate=0.2, exploration=exploration, epsilon=0.3, temperature=0.5
     )
-    agent = QLearning(4, 2, seed=1, config=cfg)
+    agent = QLearning(Discrete(4), Discrete(2), seed=1, config=cfg)
     learn(agent, worked_env, total_steps=4000)
     np.testing.assert_allclose(agent.Q, worked_example.Q_star, atol=1e-2)
     assert [agent.predict(s) for s in range(3)] == [0, 0, 0]
 
 
 def test_q_lambda_recovers_q_star(worked_example, worked_env):
-    cfg = TabularConfig(gamma=0.9, learning_rate=0.2, trace_decay=0.8, epsilon=0.3)
-    agent = QLambda(4, 2, seed=2, config=cfg)
+    cfg = TabularConfig(discount=0.9, learning_rate=0.2, trace_decay=0.8, epsilon=0.3)
+    agent = QLambda(Discrete(4), Discrete(2), seed=2, config=cfg)
     learn(agent, worked_env, total_steps=4000)
     np.testing.assert_allclose(agent.Q, worked_example.Q_star, atol=1e-2)
 
@@ -32,8 +33,8 @@ def test_q_lambda_recovers_q_star(worked_example, worked_env):
 def test_sarsa_learns_the_values_of_its_own_epsilon_greedy_policy(worked_example, worked_env):
     # on-policy: Q tends to Q^π of the ε-greedy policy, below Q* where exploration costs
     eps = 0.5
-    cfg = TabularConfig(gamma=0.9, learning_rate=0.05, epsilon=eps)
-    agent = Sarsa(4, 2, seed=3, config=cfg)
+    cfg = TabularConfig(discount=0.9, learning_rate=0.05, epsilon=eps)
+    agent = Sarsa(Discrete(4), Discrete(2), seed=3, config=cfg)
     learn(agent, worked_env, total_steps=6000)
     # Q^π(3, b) = -1 + γ V^π(3), V^π(3) = (1-ε/2)·1 + ε/2·Q^π(3, b): -0.419 (Q* is -0.1)
     q3b = (-1 + 0.9 * (1 - eps / 2)) / (1 - 0.9 * eps / 2)
@@ -43,7 +44,9 @@ def test_sarsa_learns_the_values_of_its_own_epsilon_greedy_policy(worked_example
 
 
 def test_termination_is_not_bootstrapped_but_truncation_is():
-    agent = QLearning(2, 1, config=TabularConfig(gamma=0.5, learning_rate=1.0))
+    agent = QLearning(
+        Discrete(2), Discrete(1), config=TabularConfig(discount=0.5, learning_rate=1.0)
+    )
     agent.Q[1, 0] = 10.0
     agent.observe(0, 0, 1.0, 1, True, False, {})
     assert agent.Q[0, 0] == 1.0

@@ -16,7 +16,7 @@ from fuzzyrl.agents import GARIC, GARICConfig, Learner
 from fuzzyrl.agents.garic import detune
 from fuzzyrl.io import atomic
 from fuzzyrl.train.callbacks import CheckpointCallback
-from fuzzyrl.train.loop import run
+from fuzzyrl.train.loop import learn
 
 CONFIG = GARICConfig(
     observation=("x", "x_dot", "theta", "theta_dot"), aen_inputs="strengths", trace=0.8
@@ -39,13 +39,13 @@ def _rows(records) -> list[dict]:
 
 def test_save_load_mid_run_continues_exactly_as_an_uninterrupted_run(tmp_path: Path) -> None:
     whole = _agent()
-    reference = run(whole, _env(), total_episodes=8, progress_bar=False)
+    reference = learn(whole, _env(), total_episodes=8, progress_bar=False)
     first = _agent()
-    part1 = run(first, _env(), total_episodes=4, progress_bar=False)
+    part1 = learn(first, _env(), total_episodes=4, progress_bar=False)
     first.save(tmp_path / "mid.zip")
     resumed = Learner.load(tmp_path / "mid.zip")
     assert isinstance(resumed, GARIC) and resumed.num_episodes == 4
-    part2 = run(resumed, _env(), total_episodes=4, progress_bar=False)
+    part2 = learn(resumed, _env(), total_episodes=4, progress_bar=False)
     assert _rows(part1) + _rows(part2) == _rows(reference)
     assert sum(r.length for r in reference) > 8 * 10  # the runs did learn something
     np.testing.assert_array_equal(resumed.fis.params, whole.fis.params)
@@ -56,7 +56,7 @@ def test_save_load_mid_run_continues_exactly_as_an_uninterrupted_run(tmp_path: P
 
 def test_saved_agent_keeps_config_and_rulebase(tmp_path: Path) -> None:
     agent = _agent()
-    run(agent, _env(), total_episodes=2, progress_bar=False)
+    learn(agent, _env(), total_episodes=2, progress_bar=False)
     agent.save(tmp_path / "a.zip")
     loaded = GARIC.load(tmp_path / "a.zip")
     assert loaded.config == agent.config
@@ -69,12 +69,12 @@ def test_an_interrupted_save_leaves_the_previous_checkpoint_intact(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     agent = _agent()
-    run(agent, _env(), total_episodes=2, progress_bar=False)
+    learn(agent, _env(), total_episodes=2, progress_bar=False)
     path = tmp_path / "ckpt.zip"
     agent.save(path)
     before = path.read_bytes()
     params_before = agent.fis.params.copy()
-    run(agent, _env(), total_episodes=2, progress_bar=False)
+    learn(agent, _env(), total_episodes=2, progress_bar=False)
 
     def killed(fd: int) -> None:  # the process dies after writing, before the rename
         raise KeyboardInterrupt
@@ -101,11 +101,11 @@ def test_atomic_write_replaces_whole_files(tmp_path: Path) -> None:
 def test_checkpoint_callback_saves_every_n_episodes_and_last_resumes(tmp_path: Path) -> None:
     agent = _agent()
     cb = CheckpointCallback(tmp_path / "ck", every_episodes=2, keep=2)
-    reference = run(agent, _env(), total_episodes=6, progress_bar=False, callbacks=cb)
+    reference = learn(agent, _env(), total_episodes=6, progress_bar=False, callback=cb)
     names = sorted(p.name for p in (tmp_path / "ck").iterdir())
     assert names == ["agent_ep000004.zip", "agent_ep000006.zip", "last.zip"]
     from_ckpt = Learner.load(tmp_path / "ck" / "agent_ep000004.zip")
-    tail = run(from_ckpt, _env(), total_episodes=2, progress_bar=False)
+    tail = learn(from_ckpt, _env(), total_episodes=2, progress_bar=False)
     assert _rows(tail) == _rows(reference[4:])
     with pytest.raises(ValueError, match="exactly one"):
         CheckpointCallback(tmp_path, every_episodes=2, every_steps=3)

@@ -72,7 +72,7 @@ def test_bad_experiment_files_give_located_errors(
 @pytest.mark.parametrize(
     ("text", "line", "col", "message"),
     [
-        ("", 1, 1, "empty file: expected an experiment: a mapping with keys env, agent, rulebase"),
+        ("", 1, 1, "empty file: expected an experiment: a mapping with keys env, agent, ..."),
         ("# a comment\n- env\n", 2, 1, "expected an experiment: a mapping with keys"),
         ("env: !!python/object:os.system x\n", 1, 6, "YAML tags such as '!!python/object:os.system'"
          " are not allowed: an experiment holds plain mappings"),

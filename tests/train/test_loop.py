@@ -15,7 +15,7 @@ import envs  # noqa: F401 - registers the fuzzyrl/* ids
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents.base import RulebaseLearner
 from fuzzyrl.train.callbacks import CSVLogger, EvalCallback, StopOnThreshold
-from fuzzyrl.train.loop import episode_seed, evaluate_policy, run
+from fuzzyrl.train.loop import episode_seed, evaluate_policy, learn
 
 
 class CountdownEnv(gym.Env):
@@ -76,7 +76,7 @@ def _agent(rulebase, env: gym.Env, seed: int = 0) -> Recorder:
 def test_truncation_and_termination_reach_the_agent_as_gymnasium_defines_them(rulebase) -> None:
     env = CountdownEnv(horizon=3)
     agent = _agent(rulebase, env)
-    records = run(agent, env, total_episodes=1, progress_bar=False)
+    records = learn(agent, env, total_episodes=1, progress_bar=False)
     assert agent.calls == [
         ("start",),
         ("observe", False, False),
@@ -87,7 +87,7 @@ def test_truncation_and_termination_reach_the_agent_as_gymnasium_defines_them(ru
     assert (records[0].terminated, records[0].truncated, records[0].failure) == (False, True, False)
     env = CountdownEnv(horizon=3, fail_at=2)
     agent = _agent(rulebase, env)
-    (rec,) = run(agent, env, total_episodes=1, progress_bar=False)
+    (rec,) = learn(agent, env, total_episodes=1, progress_bar=False)
     assert agent.calls[-2:] == [("observe", True, False), ("end", True, False)]
     assert (rec.length, rec.terminated, rec.failure, rec.budget) == (2, True, True, False)
 
@@ -95,19 +95,19 @@ def test_truncation_and_termination_reach_the_agent_as_gymnasium_defines_them(ru
 def test_a_step_budget_cuts_the_last_episode_and_marks_it(rulebase) -> None:
     env = CountdownEnv(horizon=4)
     agent = _agent(rulebase, env)
-    records = run(agent, env, total_steps=10, progress_bar=False)
+    records = learn(agent, env, total_steps=10, progress_bar=False)
     assert [r.length for r in records] == [4, 4, 2]
     assert [r.budget for r in records] == [False, False, True]
     assert records[-1].truncated and agent.num_timesteps == 10 and agent.num_episodes == 3
     # the counters continue: a second call runs 3 more steps
-    more = run(agent, env, total_steps=3, progress_bar=False)
+    more = learn(agent, env, total_steps=3, progress_bar=False)
     assert more[0].episode == 3 and agent.num_timesteps == 13
 
 
 def test_each_episode_is_reset_with_its_own_seed(rulebase) -> None:
     env = CountdownEnv(horizon=2)
     agent = _agent(rulebase, env, seed=7)
-    run(agent, env, total_episodes=3, progress_bar=False)
+    learn(agent, env, total_episodes=3, progress_bar=False)
     assert env.seeds == [episode_seed(7, k) for k in range(3)]
     assert len(set(env.seeds)) == 3 and episode_seed(7, 0) != episode_seed(7, 0, stream=1)
 
@@ -116,16 +116,16 @@ def test_a_callback_returning_false_or_a_threshold_stops_training(rulebase) -> N
     env = CountdownEnv(horizon=3)
     agent = _agent(rulebase, env)
     seen = []
-    records = run(
+    records = learn(
         agent,
         env,
         total_episodes=10,
         progress_bar=False,
-        callbacks=lambda state, rec: seen.append(rec.episode) or rec.episode < 2,
+        callback=lambda state, rec: seen.append(rec.episode) or rec.episode < 2,
     )
     assert len(records) == 3 and seen == [0, 1, 2]
     stop = StopOnThreshold(1, key="truncated")
-    records = run(agent, env, total_episodes=10, progress_bar=False, callbacks=[stop])
+    records = learn(agent, env, total_episodes=10, progress_bar=False, callback=[stop])
     assert len(records) == 1 and stop.reached_at == 3
 
 
@@ -135,8 +135,8 @@ def test_metrics_csv_has_a_row_an_episode_and_keeps_earlier_rows_on_resume(
     env = CountdownEnv(horizon=3, fail_at=2)
     agent = _agent(rulebase, env)
     path = tmp_path / "metrics.csv"
-    run(agent, env, total_episodes=2, progress_bar=False, callbacks=CSVLogger(path))
-    run(agent, env, total_episodes=2, progress_bar=False, callbacks=CSVLogger(path))
+    learn(agent, env, total_episodes=2, progress_bar=False, callback=CSVLogger(path))
+    learn(agent, env, total_episodes=2, progress_bar=False, callback=CSVLogger(path))
     rows = list(csv.DictReader(path.open()))
     assert [int(r["episode"]) for r in rows] == [0, 1, 2, 3]
     assert [int(r["steps"]) for r in rows] == [2, 4, 6, 8]
@@ -147,7 +147,7 @@ def test_eval_callback_runs_the_deterministic_policy_periodically(rulebase) -> N
     env = CountdownEnv(horizon=3)
     agent = _agent(rulebase, env)
     cb = EvalCallback(CountdownEnv(horizon=5), every_episodes=2, n_episodes=2)
-    run(agent, env, total_episodes=5, progress_bar=False, callbacks=cb)
+    learn(agent, env, total_episodes=5, progress_bar=False, callback=cb)
     assert [r["episode"] for r in cb.results] == [2, 4]
     assert {r["mean_length"] for r in cb.results} == {5.0}
     returns, lengths = evaluate_policy(agent, CountdownEnv(horizon=9), n_episodes=2, max_steps=4)
@@ -157,7 +157,7 @@ def test_eval_callback_runs_the_deterministic_policy_periodically(rulebase) -> N
 def test_progress_bar_shows_steps_return_length_and_speed(rulebase, capsys) -> None:
     env = gym.make("fuzzyrl/CartPoleContinuous-v0")
     agent = _agent(rulebase, env)
-    run(agent, env, total_episodes=2, progress_bar=True, description="demo")
+    learn(agent, env, total_episodes=2, progress_bar=True, description="demo")
     err = capsys.readouterr().err
     for word in ("demo", "2/2", "steps=", "ep_return=", "ep_len=", "steps_per_s="):
         assert word in err
