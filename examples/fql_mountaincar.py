@@ -28,7 +28,8 @@ import numpy as np
 
 from fuzzyrl import dump_rulebase, load_rulebase, rulebase_path
 from fuzzyrl.agents.fql import FQL, FQLConfig
-from fuzzyrl.train.loop import evaluate_policy, learn
+from fuzzyrl.train.evaluation import evaluate_policy
+from fuzzyrl.train.loop import learn
 
 #: FQL's settings for this task (ours). Optimistic initial values (q = 50, above the discounted
 #: value of the +100 at the flag from any start) drive the exploration: every candidate looks

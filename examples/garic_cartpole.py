@@ -36,8 +36,9 @@ from fuzzyrl import load_rulebase
 from fuzzyrl.agents import GARIC
 from fuzzyrl.errors import RulebaseError
 from fuzzyrl.io.atomic import atomic_write
+from fuzzyrl.train.evaluation import evaluate_policy
 from fuzzyrl.train.experiment import load_experiment, run_all, summary_line
-from fuzzyrl.train.loop import episode_seed, evaluate_policy
+from fuzzyrl.train.records import episode_seed
 
 HERE = Path(__file__).resolve().parent
 

@@ -48,17 +48,6 @@ KNOWS_ENVS = LAYERS["fuzzyrl.train"]
 #: the rewrite of the learner contract and the loop (issue 13). Each must still exist and still be
 #: a violation — the test fails otherwise — so delete an entry as soon as its import goes.
 KNOWN_VIOLATIONS = {
-    # the population's own training loop (Population.learn) uses the loop's callbacks, records
-    # and progress bar
-    ("fuzzyrl.agents.population", "fuzzyrl.train.callbacks"),
-    ("fuzzyrl.agents.population", "fuzzyrl.train.loop"),
-    # TableLearner.learn runs the loop itself
-    ("fuzzyrl.agents.tabular", "fuzzyrl.train.loop"),
-    # Learner.load finds the learner's class in the registry, which imports base.py
-    ("fuzzyrl.agents.base", "fuzzyrl.agents"),
-    # the loop runs the callbacks, which read the loop's records and evaluate with its policy loop
-    ("fuzzyrl.train.callbacks", "fuzzyrl.train.loop"),
-    ("fuzzyrl.train.loop", "fuzzyrl.train.callbacks"),
     # the experiment runner hands PettingZoo experiments to parallel_loop, which reads the
     # Experiment back
     ("fuzzyrl.train.experiment", "fuzzyrl.train.parallel_loop"),

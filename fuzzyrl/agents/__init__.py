@@ -16,10 +16,11 @@ population class registered under the learner's name:
 
 from __future__ import annotations
 
+import os
 from typing import Any
 
 from fuzzyrl.agents.acfrl import ACFRL
-from fuzzyrl.agents.base import ConfigError, Learner, LearnerConfig, RulebaseLearner
+from fuzzyrl.agents.base import ConfigError, Learner, LearnerConfig, RulebaseLearner, SavedLearner
 from fuzzyrl.agents.coevolutionary_prl import CoevolutionaryPRLTeam
 from fuzzyrl.agents.fql import FQL, FQLPopulation
 from fuzzyrl.agents.garic import GARIC, GARICConfig
@@ -55,6 +56,12 @@ def register_population(cls: type[Population]) -> type[Population]:
 def agent_class(name: str) -> type[Learner]:
     """The agent class registered as ``name``; KeyError (with the nearest name) otherwise."""
     return _lookup(AGENTS, name, "unknown agent")
+
+
+def load_learner(path: str | os.PathLike[str]) -> Learner:
+    """The learner saved at ``path`` (:meth:`Learner.save <fuzzyrl.agents.base.Learner.save>`),
+    of the registered class its file names; it continues exactly where it was saved."""
+    return agent_class(SavedLearner.read(path).name).load(path)
 
 
 def population_class(name: str) -> type[Population]:
@@ -99,6 +106,7 @@ __all__ = [
     "GARICPopulation",
     "Population",
     "agent_class",
+    "load_learner",
     "population_class",
     "register_agent",
     "register_population",

@@ -8,7 +8,7 @@ A :class:`Learner` is built from the env's Gymnasium spaces, a seed and a typed 
                   config=GARICConfig(learning_rate=0.5))
     fuzzyrl.train.learn(agent, env, total_episodes=50, progress_bar=True, callback=None)
     action = agent.predict(obs, deterministic=True)
-    agent.save("runs/garic.zip"); agent = Learner.load("runs/garic.zip")
+    agent.save("runs/garic.zip"); agent = GARIC.load("runs/garic.zip")  # or load_learner(path)
     dump_rulebase(agent.rulebase(), "tuned.yaml")
 
 The loop is not the learner's (:mod:`fuzzyrl.train.loop`; ``agents`` never imports ``train``):
@@ -326,12 +326,38 @@ class Learner(ABC):
         return atomic_write(path, buf.getvalue())
 
     @classmethod
-    def load(cls, path: str | Path) -> Learner:
-        """Read a learner written by :meth:`save`; it continues exactly where it was saved.
+    def load(cls: type[L], path: str | Path) -> L:
+        """Read a learner of this class written by :meth:`save`; it continues exactly where it
+        was saved. (:func:`fuzzyrl.agents.load_learner` reads one of any registered class.)"""
+        saved = SavedLearner.read(path)
+        if cls.name != saved.name:
+            raise ValueError(f"{path} holds a '{saved.name}' agent, not '{cls.name}'")
+        learner = cls._from_saved(
+            space_from_dict(saved.meta["observation_space"]),
+            space_from_dict(saved.meta["action_space"]),
+            saved.meta["seed"],
+            cls.config_class.from_dict(saved.meta["config"]),
+            saved.rulebases,
+        )
+        learner._set_arrays(saved.arrays)
+        learner.rng.bit_generator.state = saved.meta["rng"]
+        learner.num_timesteps = int(saved.meta["num_timesteps"])
+        learner.num_episodes = int(saved.meta["num_episodes"])
+        learner._set_scalars(saved.meta["scalars"])
+        return learner
 
-        Called on :class:`Learner` itself, the class is found in the registry by the saved name.
-        """
-        from fuzzyrl.agents import agent_class
+
+@dataclasses.dataclass
+class SavedLearner:
+    """The contents of a zip written by :meth:`Learner.save`."""
+
+    name: str  #: the learner's registry name
+    meta: dict[str, Any]
+    arrays: dict[str, Array]
+    rulebases: dict[str, RuleBase]
+
+    @classmethod
+    def read(cls, path: str | Path) -> SavedLearner:
         from fuzzyrl.io.yaml_io import load_rulebase
 
         with zipfile.ZipFile(path) as zf:
@@ -340,25 +366,10 @@ class Learner(ABC):
                 raise ValueError(f"{path}: unsupported save format {meta.get('format')!r}")
             arrays = dict(np.load(io.BytesIO(zf.read("arrays.npz"))))
             texts = {stem: zf.read(f"{stem}.yaml").decode("utf-8") for stem in meta["rulebases"]}
-        klass = agent_class(meta["agent"]) if cls is Learner else cls
-        if klass.name != meta["agent"]:
-            raise ValueError(f"{path} holds a '{meta['agent']}' agent, not '{klass.name}'")
         rulebases = {
             stem: load_rulebase(f"{path}!{stem}.yaml", text=text) for stem, text in texts.items()
         }
-        learner = klass._from_saved(
-            space_from_dict(meta["observation_space"]),
-            space_from_dict(meta["action_space"]),
-            meta["seed"],
-            klass.config_class.from_dict(meta["config"]),
-            rulebases,
-        )
-        learner._set_arrays(arrays)
-        learner.rng.bit_generator.state = meta["rng"]
-        learner.num_timesteps = int(meta["num_timesteps"])
-        learner.num_episodes = int(meta["num_episodes"])
-        learner._set_scalars(meta["scalars"])
-        return learner
+        return cls(str(meta["agent"]), meta, arrays, rulebases)
 
 
 class RulebaseLearner(Learner):

@@ -743,7 +743,7 @@ def detune(
 def trials_to_success(records: Sequence[Any], horizon: int) -> int | None:
     """Failed trials before the first trial balanced for ``horizon`` steps (None: never).
 
-    ``records`` are the loop's :class:`~fuzzyrl.train.loop.EpisodeRecord` s in order; a trial
+    ``records`` are the loop's :class:`~fuzzyrl.train.records.EpisodeRecord` s in order; a trial
     succeeds when it lasted ``horizon`` steps without failure (the env truncated it there).
     """
     failures = 0

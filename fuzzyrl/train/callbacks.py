@@ -2,9 +2,9 @@
 
 A callback is a :class:`Callback` (override what you need) or a plain function
 ``f(state, record)`` called at every episode end. Returning False from ``on_step`` or
-``on_episode_end`` stops training. ``state`` is the loop's :class:`~fuzzyrl.train.loop.LoopState`
-(agent, env, records so far); ``record`` the :class:`~fuzzyrl.train.loop.EpisodeRecord` of the
-episode just ended.
+``on_episode_end`` stops training. ``state`` is the loop's :class:`~fuzzyrl.train.records.LoopState`
+(agent, env, records so far); ``record`` the :class:`~fuzzyrl.train.records.EpisodeRecord` of the
+episode just ended. Evaluation during training: :class:`fuzzyrl.train.evaluation.EvalCallback`.
 
 Checkpoints are taken at episode ends (the first one at or after every ``every_steps`` steps or
 ``every_episodes`` episodes): an agent is a complete description of a run only between episodes
@@ -19,12 +19,10 @@ import io
 import time
 from collections.abc import Callable, Iterable
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 from fuzzyrl.io.atomic import atomic_write
-
-if TYPE_CHECKING:  # pragma: no cover
-    from fuzzyrl.train.loop import EpisodeRecord, LoopState
+from fuzzyrl.train.records import EpisodeRecord, LoopState
 
 
 class Callback:
@@ -65,7 +63,7 @@ def as_callbacks(callbacks: Callback | Callable[..., Any] | Iterable[Any] | None
     return [cb if isinstance(cb, Callback) else FunctionCallback(cb) for cb in callbacks]
 
 
-class _Every:
+class Every:
     """Fires at the first episode end at or after each multiple of a step or episode period."""
 
     def __init__(self, every_steps: int | None, every_episodes: int | None):
@@ -91,7 +89,7 @@ class _Every:
         self._next = None
 
 
-class CheckpointCallback(_Every, Callback):
+class CheckpointCallback(Every, Callback):
     """Save the agent to ``directory/agent_ep{episode}.zip`` (atomic) and keep ``last.zip``.
 
     Parameters
@@ -134,64 +132,6 @@ class CheckpointCallback(_Every, Callback):
             while len(self.saved) > self.keep:
                 self.saved.pop(0).unlink(missing_ok=True)
         return path
-
-
-class EvalCallback(_Every, Callback):
-    """Evaluate the agent's deterministic policy on ``eval_env`` periodically.
-
-    Each evaluation runs ``n_episodes`` episodes (reset seeds from the evaluation stream, see
-    :func:`fuzzyrl.train.loop.episode_seed`) of at most ``max_steps`` steps and appends a row
-    ``steps, episode, mean_return, std_return, mean_length`` to :attr:`results` (and to
-    ``log_path`` as CSV when given).
-    """
-
-    def __init__(
-        self,
-        eval_env: Any,
-        every_steps: int | None = None,
-        every_episodes: int | None = None,
-        n_episodes: int = 5,
-        max_steps: int | None = None,
-        deterministic: bool = True,
-        log_path: str | Path | None = None,
-    ):
-        super().__init__(every_steps, every_episodes)
-        self.eval_env = eval_env
-        self.n_episodes = n_episodes
-        self.max_steps = max_steps
-        self.deterministic = deterministic
-        self.log_path = None if log_path is None else Path(log_path)
-        self.results: list[dict[str, float]] = []
-
-    def on_training_start(self, state: LoopState) -> None:
-        self.reset()
-        self.due(state)
-
-    def on_episode_end(self, state: LoopState, record: EpisodeRecord) -> None:
-        if not self.due(state):
-            return
-        from fuzzyrl.train.loop import evaluate_policy
-
-        returns, lengths = evaluate_policy(
-            state.agent,
-            self.eval_env,
-            n_episodes=self.n_episodes,
-            max_steps=self.max_steps,
-            deterministic=self.deterministic,
-        )
-        n = len(returns)
-        mean = sum(returns) / n
-        self.results.append(
-            {
-                "steps": state.agent.num_timesteps,
-                "episode": state.agent.num_episodes,
-                "mean_return": mean,
-                "std_return": (sum((r - mean) ** 2 for r in returns) / n) ** 0.5,
-                "mean_length": sum(lengths) / n,
-            }
-        )
-        if self.log_path is not None:
-            write_csv(self.log_path, self.results)
 
 
 class StopOnThreshold(Callback):

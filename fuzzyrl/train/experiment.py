@@ -43,7 +43,7 @@ Run folder (``out``)::
                          their interquartile range, a seed that stopped early (it succeeded,
                          or spent its step budget in fewer episodes) carried at its last value
     seed_<s>/metrics.csv one row an episode (fuzzyrl.train.loop.EpisodeRecord)
-    seed_<s>/agent.zip   the agent at the end (Learner.load continues it)
+    seed_<s>/agent.zip   the agent at the end (fuzzyrl.agents.load_learner continues it)
     seed_<s>/tuned.yaml  the learned rulebase (agents built from one)
     seed_<s>/checkpoints/agent_ep<N>.zip, last.zip
 
@@ -501,12 +501,8 @@ def make_population(exp: Experiment, env: Any) -> Any:
 
 
 def _callbacks(exp: Experiment, folder: Path) -> list[Any]:
-    from fuzzyrl.train.callbacks import (
-        CheckpointCallback,
-        CSVLogger,
-        EvalCallback,
-        StopOnThreshold,
-    )
+    from fuzzyrl.train.callbacks import CheckpointCallback, CSVLogger, StopOnThreshold
+    from fuzzyrl.train.evaluation import EvalCallback
 
     callbacks: list[Any] = [CSVLogger(folder / "metrics.csv")]
     if exp.stop is not None:
@@ -683,8 +679,8 @@ def evaluate_command(
     import gymnasium as gym
 
     import envs  # noqa: F401 - registers the fuzzyrl/* ids
-    from fuzzyrl.agents.base import Learner
-    from fuzzyrl.train.loop import evaluate_policy
+    from fuzzyrl.agents import load_learner
+    from fuzzyrl.train.evaluation import evaluate_policy
 
     folder = Path(run_dir)
     summary_path = folder / "summary.json"
@@ -694,7 +690,7 @@ def evaluate_command(
     summary = json.loads(summary_path.read_text(encoding="utf-8"))
     env = gym.make(summary["env"], **summary.get("env_kwargs", {}))
     for seed in summary["seeds"]:
-        agent = Learner.load(folder / f"seed_{seed}" / "agent.zip")
+        agent = load_learner(folder / f"seed_{seed}" / "agent.zip")
         returns, lengths = evaluate_policy(
             agent, env, n_episodes=episodes, max_steps=max_steps, deterministic=deterministic
         )

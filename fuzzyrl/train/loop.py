@@ -51,7 +51,7 @@ from __future__ import annotations
 import copy
 import time
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -59,74 +59,12 @@ import numpy as np
 from fuzzyrl.agents.base import Learner
 from fuzzyrl.agents.population import Population, Transition
 from fuzzyrl.train.callbacks import Callback, as_callbacks
+from fuzzyrl.train.records import EpisodeRecord, LoopState, episode_seed
 
 Array = np.ndarray
 Callbacks = Callback | Callable[..., Any] | Iterable[Any] | None
 
-__all__ = [
-    "EpisodeRecord",
-    "Loop",
-    "LoopState",
-    "episode_seed",
-    "evaluate_policy",
-    "learn",
-]
-
-
-def episode_seed(seed: int, episode: int, stream: int = 0) -> int:
-    """The reset seed of episode ``episode`` of a run seeded ``seed`` (``stream`` 1: evaluation)."""
-    return int(np.random.SeedSequence([seed, stream, episode]).generate_state(1)[0])
-
-
-@dataclass
-class EpisodeRecord:
-    """One finished episode: what ``metrics.csv`` holds a row of."""
-
-    episode: int  #: 0-based index of the episode in the learner's life
-    steps: int  #: the learner's total steps when the episode ended
-    ret: float  #: undiscounted return (summed over the agents of a multi-agent env)
-    length: int
-    terminated: bool
-    truncated: bool
-    failure: bool  #: ``info["failure"]`` when the env gives it, else ``terminated``
-    budget: bool = False  #: cut by the loop's budget rather than by the env
-    extra: dict[str, float] = field(default_factory=dict)  #: the learner's episode metrics
-    #: every agent's own return, in a multi-agent env
-    agent_returns: dict[str, float] = field(default_factory=dict)
-
-    def row(self) -> dict[str, Any]:
-        out = {
-            "episode": self.episode,
-            "steps": self.steps,
-            "return": self.ret,
-            "length": self.length,
-            "terminated": int(self.terminated),
-            "truncated": int(self.truncated),
-            "failure": int(self.failure),
-            "budget": int(self.budget),
-        }
-        out.update({f"return_{agent}": v for agent, v in self.agent_returns.items()})
-        out.update(self.extra)
-        return out
-
-
-@dataclass
-class LoopState:
-    """What callbacks see: the learner (a population's member), its env, its records so far and
-    the budget."""
-
-    agent: Learner
-    env: Any
-    records: list[EpisodeRecord]
-    total_steps: int | None
-    total_episodes: int | None
-    start_time: float
-    start_steps: int
-
-    @property
-    def steps_per_second(self) -> float:
-        elapsed = time.perf_counter() - self.start_time
-        return (self.agent.num_timesteps - self.start_steps) / elapsed if elapsed > 0 else 0.0
+__all__ = ["Loop", "learn"]
 
 
 # -- envs ---------------------------------------------------------------------------------------
@@ -670,30 +608,6 @@ def learn(
     speed.
     """
     return Loop(learner, env).run(total_steps, total_episodes, progress_bar, callback, description)
-
-
-def evaluate_policy(
-    agent: Learner,
-    env: Any,
-    n_episodes: int = 1,
-    max_steps: int | None = None,
-    deterministic: bool = True,
-) -> tuple[list[float], list[int]]:
-    """Returns and lengths of ``n_episodes`` episodes of ``agent.predict`` (no learning).
-
-    Episode ``i`` is reset with :func:`episode_seed` ``(agent.seed, i, stream=1)``; an episode
-    also ends after ``max_steps`` steps when given. The agent's counters are not changed.
-    """
-    loop = Loop(agent, env)
-    returns: list[float] = []
-    lengths: list[int] = []
-    for _ in range(n_episodes):
-        (record,) = loop.run(
-            total_steps=max_steps, total_episodes=1, learn=False, deterministic=deterministic
-        )
-        returns.append(record.ret)
-        lengths.append(record.length)
-    return returns, lengths
 
 
 def _member_callbacks(callback: Any, n: int) -> list[list[Callback]]:

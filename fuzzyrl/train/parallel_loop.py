@@ -11,7 +11,7 @@ A :class:`Runner` keeps one env and one team across calls, so that a protocol ca
 steps and then test, without learning, on the steps that follow in the *same* episode (the MAC-FRL
 tileworld protocol: 1 000 training steps, then 100 test steps). When an episode ends (every agent
 terminated or truncated) the next call resets the env with
-:func:`~fuzzyrl.train.loop.episode_seed` ``(seed, k, stream)``, so a run depends only on its seed
+:func:`~fuzzyrl.train.records.episode_seed` ``(seed, k, stream)``, so a run depends only on its seed
 (``stream`` 0 for training, 1 for evaluation, as in the single-agent loop).
 
 Multi-agent experiment files
@@ -50,7 +50,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
-from fuzzyrl.train.loop import episode_seed
+from fuzzyrl.train.records import episode_seed
 
 if TYPE_CHECKING:  # pragma: no cover
     from fuzzyrl.train.experiment import Experiment
@@ -97,7 +97,7 @@ class Runner:
     env
         The ``ParallelEnv``; its ``possible_agents`` order is the column order of the rewards.
     seed
-        Seeds the env's resets (:func:`~fuzzyrl.train.loop.episode_seed`).
+        Seeds the env's resets (:func:`~fuzzyrl.train.records.episode_seed`).
     stream
         0 for a training run, 1 for an evaluation run (independent resets).
     """

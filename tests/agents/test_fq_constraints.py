@@ -9,7 +9,8 @@ from gymnasium.spaces import Discrete
 
 import envs  # noqa: F401  (registers fuzzyrl/FuzzyNavigation-v0)
 from fuzzyrl.agents.fq_constraints import FQConstraints, FQConstraintsConfig
-from fuzzyrl.train.loop import episode_seed, learn
+from fuzzyrl.train.loop import learn
+from fuzzyrl.train.records import episode_seed
 
 
 def greedy_test(agent, env, episodes):

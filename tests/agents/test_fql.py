@@ -10,7 +10,8 @@ from gymnasium import spaces
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents.fql import FQL, FQLConfig
 from fuzzyrl.fuzzy.compiled import CompiledFIS
-from fuzzyrl.train.loop import evaluate_policy, learn
+from fuzzyrl.train.evaluation import evaluate_policy
+from fuzzyrl.train.loop import learn
 
 #: two rules on one input: ŵ = (1 - x, x) on [0, 1]; candidates -1 and +1 (and a middle 0.5)
 TWO_RULES = """

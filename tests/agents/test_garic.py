@@ -22,7 +22,8 @@ from fuzzyrl.agents.garic import (
 )
 from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.train.experiment import load_experiment, make_agent, run_seed
-from fuzzyrl.train.loop import episode_seed, learn
+from fuzzyrl.train.loop import learn
+from fuzzyrl.train.records import episode_seed
 
 OBS = ("x", "x_dot", "theta", "theta_dot")
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "garic_cartpole.yaml"

@@ -12,7 +12,7 @@ import pytest
 
 import envs  # noqa: F401 - registers the fuzzyrl/* ids
 from fuzzyrl import load_rulebase, rulebase_path
-from fuzzyrl.agents import GARIC, GARICConfig, Learner
+from fuzzyrl.agents import GARIC, GARICConfig, load_learner
 from fuzzyrl.agents.garic import detune
 from fuzzyrl.io import atomic
 from fuzzyrl.train.callbacks import CheckpointCallback
@@ -43,7 +43,7 @@ def test_save_load_mid_run_continues_exactly_as_an_uninterrupted_run(tmp_path: P
     first = _agent()
     part1 = learn(first, _env(), total_episodes=4, progress_bar=False)
     first.save(tmp_path / "mid.zip")
-    resumed = Learner.load(tmp_path / "mid.zip")
+    resumed = load_learner(tmp_path / "mid.zip")
     assert isinstance(resumed, GARIC) and resumed.num_episodes == 4
     part2 = learn(resumed, _env(), total_episodes=4, progress_bar=False)
     assert _rows(part1) + _rows(part2) == _rows(reference)
@@ -85,11 +85,11 @@ def test_an_interrupted_save_leaves_the_previous_checkpoint_intact(
     monkeypatch.undo()
     assert path.read_bytes() == before
     assert [p.name for p in tmp_path.iterdir()] == ["ckpt.zip"]  # no temporary left behind
-    loaded = Learner.load(path)
+    loaded = load_learner(path)
     np.testing.assert_array_equal(loaded.fis.params, params_before)
     # a stray temporary of a hard kill (no cleanup) does not disturb loading either
     (tmp_path / ".ckpt.zip.abc.tmp").write_bytes(b"PK\x03\x04 half a zip")
-    assert Learner.load(path).num_episodes == 2
+    assert load_learner(path).num_episodes == 2
 
 
 def test_atomic_write_replaces_whole_files(tmp_path: Path) -> None:
@@ -104,7 +104,7 @@ def test_checkpoint_callback_saves_every_n_episodes_and_last_resumes(tmp_path: P
     reference = learn(agent, _env(), total_episodes=6, progress_bar=False, callback=cb)
     names = sorted(p.name for p in (tmp_path / "ck").iterdir())
     assert names == ["agent_ep000004.zip", "agent_ep000006.zip", "last.zip"]
-    from_ckpt = Learner.load(tmp_path / "ck" / "agent_ep000004.zip")
+    from_ckpt = load_learner(tmp_path / "ck" / "agent_ep000004.zip")
     tail = learn(from_ckpt, _env(), total_episodes=2, progress_bar=False)
     assert _rows(tail) == _rows(reference[4:])
     with pytest.raises(ValueError, match="exactly one"):

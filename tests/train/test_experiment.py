@@ -192,7 +192,7 @@ def test_the_cli_exits_2_on_a_bad_n_agents(tmp_path: Path, capsys) -> None:
 
 def _same_run_folders(a: Path, b: Path, seeds) -> None:
     """The run folders of a population and of separate seeds hold the same results."""
-    from fuzzyrl.agents.base import Learner
+    from fuzzyrl.agents import load_learner
 
     sa, sb = (json.loads((f / "summary.json").read_text())["seeds"] for f in (a, b))
     assert set(sa) == set(sb) == {str(s) for s in seeds}
@@ -219,7 +219,7 @@ def _same_run_folders(a: Path, b: Path, seeds) -> None:
         names = sorted(p.name for p in (fa / "checkpoints").iterdir())
         assert names == sorted(p.name for p in (fb / "checkpoints").iterdir()) and names
         for name in ["../agent.zip", *names]:
-            x, y = Learner.load(fa / "checkpoints" / name), Learner.load(fb / "checkpoints" / name)
+            x, y = load_learner(fa / "checkpoints" / name), load_learner(fb / "checkpoints" / name)
             assert x.rng.bit_generator.state == y.rng.bit_generator.state
             assert (x.num_timesteps, x.num_episodes) == (y.num_timesteps, y.num_episodes)
             for key, value in x._arrays().items():

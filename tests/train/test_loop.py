@@ -14,8 +14,10 @@ from gymnasium import spaces
 import envs  # noqa: F401 - registers the fuzzyrl/* ids
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents.base import RulebaseLearner
-from fuzzyrl.train.callbacks import CSVLogger, EvalCallback, StopOnThreshold
-from fuzzyrl.train.loop import episode_seed, evaluate_policy, learn
+from fuzzyrl.train.callbacks import CSVLogger, StopOnThreshold
+from fuzzyrl.train.evaluation import EvalCallback, evaluate_policy
+from fuzzyrl.train.loop import learn
+from fuzzyrl.train.records import episode_seed
 
 
 class CountdownEnv(gym.Env):
