@@ -41,7 +41,9 @@ WINDOW = 100
 
 #: FQL's settings for this task (ours: Jouffe gives none for CartPole-v1). Optimistic initial
 #: values (the return of a never-ending episode, 1 / (1 - γ)) make every candidate get tried.
-FQL_CONFIG = FQLConfig(gamma=0.99, learning_rate=0.05, trace_decay=0.9, epsilon=0.0, q_init=100.0)
+FQL_CONFIG = FQLConfig(
+    discount=0.99, learning_rate=0.05, trace_decay=0.9, epsilon=0.0, q_init=100.0
+)
 #: the tabular baseline: same γ, optimistic start and exploration; a 3 x 3 x 6 x 6 grid (ours).
 TABULAR_CONFIG = TabularConfig(discount=0.99, learning_rate=0.1, epsilon=0.0, q_init=100.0)
 TABULAR_BINS = (3, 3, 6, 6)

@@ -10,7 +10,7 @@ name: fql-cartpole-population
 env: CartPole-v1
 agent: fql
 rulebase: ../rulebases/fql_cartpole.yaml
-config: {gamma: 0.99, learning_rate: 0.05, trace_decay: 0.9, epsilon: 0.0, q_init: 100.0}
+config: {discount: 0.99, learning_rate: 0.05, trace_decay: 0.9, epsilon: 0.0, q_init: 100.0}
 n_agents: 64
 total_episodes: 100
 stop: {key: truncated, threshold: 1}   # an episode that reached CartPole-v1's 500 steps

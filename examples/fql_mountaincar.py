@@ -34,7 +34,7 @@ from fuzzyrl.train.loop import learn
 #: FQL's settings for this task (ours). Optimistic initial values (q = 50, above the discounted
 #: value of the +100 at the flag from any start) drive the exploration: every candidate looks
 #: better than it is until tried, so no random exploration is added.
-CONFIG = FQLConfig(gamma=0.99, learning_rate=0.1, trace_decay=0.9, epsilon=0.0, q_init=50.0)
+CONFIG = FQLConfig(discount=0.99, learning_rate=0.1, trace_decay=0.9, epsilon=0.0, q_init=50.0)
 
 
 def run_seed(seed: int, episodes: int, n_eval: int, out: Path) -> tuple[float, float]:

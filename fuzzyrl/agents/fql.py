@@ -1,7 +1,7 @@
 """Fuzzy Q-learning (FQL) of Glorennec and Jouffe, with eligibility traces.
 
 Source: L. Jouffe, "Fuzzy inference system learning by reinforcement methods", IEEE Trans. SMC-C
-28(3), 1998 (after P. Y. Glorennec, 1994); ``spec/algorithms.md`` §4b.
+28(3), 1998 (after P. Y. Glorennec, 1994).
 
 Each rule ``i`` of the rulebase has ``J`` candidate actions ``a[i, j]`` with values ``q[i, j]``.
 With ``ŵ_i(x) = w_i(x) / Σ_r w_r(x)`` the normalised rule strengths (one engine call a step:
@@ -18,20 +18,26 @@ the strengths of ``x_{t+1}`` computed for the update are reused to act in ``x_{t
 * eligibility traces ``e[i, j] ← γλ e[i, j] + ŵ_i(x)`` for ``j = k_i``, ``e[i, j] ← γλ e[i, j]``
   otherwise, reset at the start of each episode; ``q ← q + β δ e``.
 
+One implementation over a batch axis: :class:`FQLBatch` holds the q tables and traces of ``B``
+independent learners of one rulebase and applies these equations to all of them at once. A
+single :class:`FQL` learner is a batch of one; :class:`FQLPopulation` stacks its members'
+batches into one of ``B`` (:mod:`fuzzyrl.agents.population`), so a member computes exactly
+what the single learner of its seed computes.
+
 Candidates and actions
 ----------------------
 The rulebase has one output variable; its terms are the candidate actions shared by every rule
 (``a[i, j]`` = the centre of term ``j``, in file order), so a rule's written consequent only
-names where :meth:`FQL.rulebase` starts from. For a one-dimensional
-``Box`` action space the weighted sum above is applied, clipped to the space. For a
-``Discrete(n)`` action space the output
-has ``n`` terms (term ``j`` is action ``j``) and the weighted sum of the chosen candidates' one-hot
-vectors is a vote ``Σ_i ŵ_i [k_i = a]``; the action is its argmax (ours: for two actions this is
-the weighted sum of ``a ∈ {0, 1}`` rounded, the usual reading of FQL with binary actions).
+names where :meth:`FQL.rulebase` starts from. For a one-dimensional ``Box`` action space the
+weighted sum above is applied, clipped to the space. For a ``Discrete(n)`` action space the
+output has ``n`` terms (term ``j`` is action ``j``) and the weighted sum of the chosen
+candidates' one-hot vectors is a vote ``Σ_i ŵ_i [k_i = a]``; the action is its argmax [ours: for
+two actions this is the weighted sum of ``a ∈ {0, 1}`` rounded, the usual reading of FQL with
+binary actions].
 
 If no rule fires (``Σ w = 0``, possible only with a rulebase that does not cover its ranges) the
-output's default is applied (a uniformly random action for a ``Discrete`` space) and the step
-does not change ``q``.
+output's default is applied, clipped to the space (a uniformly random action for a ``Discrete``
+space), and the step does not change ``q`` or the traces.
 
 :meth:`FQL.rulebase` returns the learned controller as a rulebase: each rule's consequent is its
 greedy candidate (the written one where no candidate is better), which is what
@@ -42,17 +48,15 @@ Random draws
 The rules' choices are made from uniforms (:meth:`Explorer.select_from
 <fuzzyrl.agents.exploration.Explorer.select_from>`: two a firing rule for ε-greedy, one for
 Boltzmann) taken in order from :attr:`FQL.stream`, a
-:class:`~fuzzyrl.agents.exploration.UniformStream` that draws them from the agent's ``rng``
-in blocks of ``max(1024, 2 R)``. Why (ours): a population of FQL agents
-(:class:`FQLPopulation`) then serves all members' uniforms with one fancy index a step and
-still makes every member's choices exactly as its single agent — per-member generator calls
-(three a member a step before) were what bounded the population's speed. The stream's block
-and position are saved with the agent (``stream`` array, ``stream_pos`` scalar), so a loaded
-agent resumes the same draws. (The random action where no rule fires is drawn from ``rng``
-directly.)
+:class:`~fuzzyrl.agents.exploration.UniformStream` that draws them from the learner's ``rng``
+in blocks of ``max(1024, 2 R)`` [ours]: a population then serves all members' uniforms with
+one fancy index a step (:class:`~fuzzyrl.agents.population.MemberStreams`) and still makes
+every member's choices exactly as its single learner. The stream's block and position are
+saved with the learner (``stream`` array, ``stream_pos`` scalar), so a loaded learner resumes
+the same draws. (The random action where no rule fires is drawn from ``rng`` directly.)
 
-Practice (our runs, ``examples/fql_cartpole.py``, ``examples/fql_mountaincar.py``)
------------------------------------------------------------------------------------
+Practice [ours]
+---------------
 * Start optimistic (``q_init`` above any value a candidate can have, e.g. ``1 / (1 − γ)`` for a
   reward of 1 a step): one rule's exploratory choice rarely changes the weighted action, so with
   a pessimistic start each rule tends to keep the first candidate it tried.
@@ -63,6 +67,7 @@ Practice (our runs, ``examples/fql_cartpole.py``, ``examples/fql_mountaincar.py`
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from typing import Any, ClassVar
 
@@ -77,10 +82,12 @@ from fuzzyrl.fuzzy.terms import FAMILIES
 
 Array = np.ndarray
 
-__all__ = ["FQL", "FQLConfig", "FQLPopulation"]
+__all__ = ["FQL", "FQLBatch", "FQLConfig", "FQLPopulation"]
 
 #: the least number of uniforms in a block of :attr:`FQL.stream` (ours).
 _BLOCK = 1024
+#: the one row of a single learner's batch.
+_ROW = np.zeros(1, dtype=np.intp)
 
 
 @dataclass
@@ -91,27 +98,211 @@ class FQLConfig(ExplorationConfig, LearnerConfig):
     every rule's choice of candidate.
     """
 
-    #: discount factor γ (ours).
-    gamma: float = 0.99
-    #: learning rate β (ours).
+    #: discount γ.
+    discount: float = 0.99
+    #: learning rate β of the q values.
     learning_rate: float = 0.1
-    #: trace decay λ (ours).
+    #: trace decay λ.
     trace_decay: float = 0.9
-    #: initial value of every q[i, j] (ours).
+    #: initial value of every q[i, j].
     q_init: float = 0.0
 
 
+class FQLBatch:
+    """The q tables and traces of ``B`` FQL learners of one rulebase, and their equations.
+
+    Row ``b`` is one learner: its state ``X[b]``, its values ``q[:, b, :]`` and traces
+    ``e[:, b, :]``. Layout ``q, e [J, B, R]``, candidates first, with a firing rule
+    ``(row, rule)`` flat (``row · R + rule``): gathering the firing rules' candidates,
+    ``q.reshape(J, -1)[:, flat]``, gives ``[J, N]``, over whose first axis the maxima and the
+    choices reduce fast (:func:`~fuzzyrl.agents.exploration.epsilon_greedy_from`).
+
+    The normalised rule strengths ŵ of the rows' states are kept (:attr:`w`): those of the next
+    states computed for an update are those the next action is chosen from. An update may be
+    left pending (:meth:`observe`) and made by whichever of :meth:`start`, :meth:`act` or
+    :meth:`flush` comes next: :meth:`start` then computes the next states' and the new start
+    states' strengths in one engine call.
+
+    Parameters
+    ----------
+    learner
+        Any of the learners (they share the rulebase, the config and the spaces).
+    q, e
+        ``[J, B, R]``, C-contiguous; the batch updates them in place.
+    uniforms
+        ``uniforms(counts, d)``: ``d`` uniforms a row for ``counts[b]`` rows of learner ``b``
+        (learner order), ``[Σ counts, d]`` — each learner's from its own stream.
+    rngs
+        Each learner's generator (for the random action where no rule fires).
+    """
+
+    def __init__(
+        self,
+        learner: FQL,
+        q: Array,
+        e: Array,
+        uniforms: Callable[[Array, int], Array],
+        rngs: Sequence[np.random.Generator],
+    ) -> None:
+        self.fis = learner.fis
+        self.config = learner.config
+        self.explorer = learner.explorer
+        self.candidates = learner.candidates
+        self.discrete = learner.discrete
+        self.space = learner.action_space
+        self.default = learner.default
+        self.q, self.e = q, e
+        self.uniforms = uniforms
+        self.rngs = list(rngs)
+        B = q.shape[1]
+        #: the rows' states (inputs) and their normalised rule strengths ŵ; NaN: not known yet
+        self.X = np.full((B, self.fis.n_inputs), np.nan)
+        self.w = np.zeros((B, self.fis.n_rules))
+        self._step: tuple[Array, Array, Array, Array, Array, Array] | None = None
+        self._pending: tuple[Array, Array, Array] | None = None
+
+    @classmethod
+    def stack(
+        cls,
+        batches: Sequence[FQLBatch],
+        learner: FQL,
+        uniforms: Callable[[Array, int], Array],
+    ) -> FQLBatch:
+        """One batch of the rows of ``batches`` (copies, C-contiguous), in their order."""
+        q, e = (np.concatenate([getattr(b, a) for b in batches], axis=1) for a in ("q", "e"))
+        return cls(learner, q, e, uniforms, [r for b in batches for r in b.rngs])
+
+    def write_back(self, rows: Array, batches: Sequence[FQLBatch]) -> None:
+        """Copy the q and e of rows ``rows`` into ``batches`` (batches of one, row order)."""
+        self.flush()
+        for r in rows:
+            batches[r].q[:] = self.q[:, r : r + 1]
+            batches[r].e[:] = self.e[:, r : r + 1]
+
+    def keep(self, rows: Array) -> None:
+        """Keep only the rows ``rows``."""
+        self.flush()
+        # C-contiguous copies (a[:, rows] need not be; e.reshape(-1) must be a view)
+        self.q, self.e = (np.ascontiguousarray(a[:, rows]) for a in (self.q, self.e))
+        self.X, self.w = self.X[rows], self.w[rows]
+        self.rngs = [self.rngs[r] for r in rows]
+
+    # -- the fuzzy side ----------------------------------------------------------------------
+    def strengths(self, X: Array) -> Array:
+        """Normalised rule strengths ŵ ``[n, R]`` of states ``X[n, n_inputs]`` (0 where no rule
+        fires): one engine call, one state passed as such (the engine's single-state path)."""
+        w = self.fis.strengths(X[0])[None] if len(X) == 1 else self.fis.strengths(X)
+        total = w.sum(axis=1, keepdims=True)
+        return w / np.where(total, total, 1.0)
+
+    def _states(self, X: Array) -> None:
+        """Make ``X`` the rows' states (their strengths computed unless already known)."""
+        self.flush()
+        if X.shape != self.X.shape or not (X == self.X).all():
+            self.w = self.strengths(X)
+            self.X = np.array(X, dtype=float)
+
+    def _firing(self) -> tuple[Array, Array, Array, Array]:
+        """Every firing rule, in row order: flat ``row · R + rule``, its row, its ŵ; and the
+        number of firing rules of each row (the rules with w = 0 play no part in a step)."""
+        w = self.w
+        flat = (w != 0.0).ravel().nonzero()[0]  # np.flatnonzero(w), without its wrappers' µs
+        owner = flat // w.shape[1]
+        return flat, owner, w.ravel()[flat], np.bincount(owner, minlength=len(w))
+
+    def _choose(self, levels: Array | None) -> tuple[Array, Array, Array, Array, Array]:
+        """The firing rules (as :meth:`_firing`) and their candidates: explored at the rows'
+        ε (or T) ``levels``, greedy where ``levels`` is None; and ``q[k, n]`` of the choices."""
+        flat, owner, phi, counts = self._firing()
+        q = self.q.reshape(len(self.candidates), -1)[:, flat]  # [J, N]
+        if levels is None:
+            k = q.argmax(axis=0)
+        else:
+            u = self.uniforms(counts, self.explorer.draws)
+            k = self.explorer.select_from(q.T, u, levels[owner])
+        q_k = q.reshape(-1)[k * len(k) + np.arange(len(k))]  # q[k, n] (a flat take: faster)
+        return flat, owner, phi, counts, k, q_k
+
+    def _actions(self, owner: Array, phi: Array, counts: Array, k: Array) -> Array:
+        """Every row's global action: ``[B]`` (Discrete) or ``[B, 1]`` (Box)."""
+        B, J, space = len(counts), len(self.candidates), self.space
+        if self.discrete:
+            votes = np.bincount(owner * J + k, weights=phi, minlength=B * J).reshape(B, J)
+            actions = space.start + votes.argmax(axis=1)
+            for i in () if counts.all() else (counts == 0).nonzero()[0]:
+                actions[i] = space.start + self.rngs[i].integers(space.n)
+            return actions
+        a = np.bincount(owner, weights=phi * self.candidates[k], minlength=B).astype(float)
+        a[counts == 0] = self.default  # (bincount of no rows is an integer array)
+        return np.minimum(np.maximum(a[:, None], space.low), space.high).astype(space.dtype)
+
+    # -- the hooks of the batch ----------------------------------------------------------------
+    def start(self, rows: Array, X: Array) -> None:
+        """Episodes begin for the rows ``rows`` in states ``X[len(rows), n_inputs]``."""
+        w = self.flush(X)
+        self.X[rows], self.w[rows] = X, w
+        self.e[:, rows] = 0.0
+
+    def act(self, X: Array, levels: Array) -> Array:
+        """Every row's action (exploring at its ε or T, ``levels[B]``) in its state ``X[B]``."""
+        self._states(X)
+        flat, owner, phi, counts, k, q_k = self._choose(levels)
+        q_sa = np.bincount(owner, weights=phi * q_k, minlength=len(counts))
+        self._step = (flat, owner, phi, k, q_sa, counts > 0)
+        return self._actions(owner, phi, counts, k)
+
+    def predict(self, X: Array, levels: Array | None) -> Array:
+        """Every row's action without learning: greedy where ``levels`` is None."""
+        self._states(X)
+        flat, owner, phi, counts, k, _ = self._choose(levels)
+        return self._actions(owner, phi, counts, k)
+
+    def observe(self, rewards: Array, X_next: Array, terminated: Array) -> None:
+        """Every row's transition from the states :meth:`act` acted in; its update is made
+        before anything reads q or clears a trace (:meth:`flush`)."""
+        self._pending = (rewards, X_next, terminated)
+
+    def flush(self, X_start: Array | None = None) -> Array | None:
+        """Make the pending update (if any); the strengths of the states ``X_start`` (of the
+        episodes about to start), computed in the same engine call."""
+        pending, self._pending = self._pending, None
+        if pending is None:
+            return None if X_start is None else self.strengths(X_start)
+        rewards, X_next, terminated = pending
+        flat, owner, phi, k, q_sa, fired = self._step
+        cfg = self.config
+        B = len(X_next)
+        w_all = self.strengths(X_next if X_start is None else np.concatenate([X_next, X_start]))
+        self.w = w = w_all if X_start is None else np.ascontiguousarray(w_all[:B])
+        self.X = np.array(X_next, dtype=float)
+        # V(x') = Σ_r ŵ_r max_j q[r, j], dense over [B, R] (the rules that do not fire add 0):
+        # cheaper than gathering the firing rules again
+        best = np.maximum.reduce(self.q, axis=0)  # max_j q [B, R]
+        v_next = np.where(terminated, 0.0, np.einsum("br,br->b", w, best))
+        delta = rewards + cfg.discount * v_next - q_sa
+        # a row on which no rule fired takes no step: its traces kept (× 1), its q (+ 0)
+        decay = np.where(fired, cfg.discount * cfg.trace_decay, 1.0)
+        self.e *= decay[:, None]
+        self.e.reshape(-1)[k * w.size + flat] += phi  # e[k, row, rule] (unique cells)
+        self.q += np.where(fired, cfg.learning_rate * delta, 0.0)[:, None] * self.e
+        return None if X_start is None else w_all[B:]
+
+
 class FQL(RulebaseLearner):
-    """Jouffe's fuzzy Q-learning (see the module docstring for the equations).
+    """Jouffe's fuzzy Q-learning (see the module docstring for the equations): a batch of one.
 
     Attributes
     ----------
     q : ndarray [R, J]
-        The values of the candidate actions of every rule.
+        The values of the candidate actions of every rule (a view of :attr:`tables`' row).
+    e : ndarray [R, J]
+        Their eligibility traces (a view likewise).
     candidates : ndarray [J]
         The candidate actions (centres of the output's terms).
     stream : UniformStream
         The uniforms of the rules' choices (module docstring, "Random draws").
+    tables : FQLBatch
+        The learner's q table and traces and its equations, as a batch of one row.
     """
 
     name: ClassVar[str] = "fql"
@@ -139,65 +330,40 @@ class FQL(RulebaseLearner):
             isinstance(self.action_space, spaces.Box) and self.action_space.shape in ((1,), ())
         ):
             raise ValueError("FQL acts on a Discrete or a one-dimensional Box action space")
-        self._default = float(out.default) if out.default is not None else float(np.mean(out.range))
+        #: the action where no rule fires (Box): the output's default, else its range's middle
+        self.default = float(out.default) if out.default is not None else float(np.mean(out.range))
         self._written = np.array([out.term_names.index(r.consequents[0].term) for r in rb.rules])
         R, J = self.fis.n_rules, len(out.terms)
-        self.q = np.full((R, J), float(self.config.q_init))
-        self.e = np.zeros((R, J))
         self.explorer = self.config.explorer()
         self.stream = UniformStream(self.rng, max(_BLOCK, 2 * R))
-        self._cache: tuple[Array, Array, Array] | None = None  # (x, firing rules, ŵ)
-        self._step: tuple[Array, Array, Array, float] | None = None  # (rules, ŵ, k, Q) of act
+        q = np.full((J, 1, R), float(self.config.q_init))
+        self.tables = FQLBatch(self, q, np.zeros_like(q), self._uniforms, [self.rng])
 
-    # -- fuzzy side ------------------------------------------------------------------------------
-    def firing(self, obs: Any) -> tuple[Array, Array]:
-        """The rules that fire in ``x`` and their ŵ (both empty if none fires).
+    @property
+    def q(self) -> Array:
+        return self.tables.q[:, 0].T
 
-        The rules with ŵ = 0 play no part in a step (they add nothing to the action, to Q, V or
-        the traces), so only the firing ones choose candidates. The last next state's result is
-        reused when the loop acts in it.
-        """
-        x = self.inputs(obs)
-        c = self._cache
-        if c is not None and (c[0] == x).all():
-            return c[1], c[2]
-        w = self.fis.strengths(x)
-        idx = np.flatnonzero(w)
-        phi = w[idx] / w[idx].sum()
-        self._cache = (x, idx, phi)
-        return idx, phi
+    @property
+    def e(self) -> Array:
+        return self.tables.e[:, 0].T
 
-    def _action(self, idx: Array, phi: Array, k: Array) -> Any:
-        """The global action of the firing rules ``idx`` choosing candidates ``k``."""
-        if not len(idx):
-            if self.discrete:
-                return int(self.action_space.start + self.rng.integers(self.action_space.n))
-            return np.full(self.action_space.shape, self._default, dtype=self.action_space.dtype)
+    def _uniforms(self, counts: Array, d: int) -> Array:
+        return self.stream.take(int(counts[0]) * d).reshape(-1, d)
+
+    def _states(self, obs: Any) -> Array:
+        return self.inputs(obs)[None]
+
+    def _action(self, actions: Array) -> Any:
         if self.discrete:
-            votes = np.bincount(k, weights=phi, minlength=len(self.candidates))
-            return int(self.action_space.start + np.argmax(votes))
-        a = np.clip(phi @ self.candidates[k], self.action_space.low, self.action_space.high)
-        return np.asarray(a, dtype=self.action_space.dtype).reshape(self.action_space.shape)
-
-    def _explore(self, q: Array) -> Array:
-        """The choices of the rules whose values are ``q[n, J]``, from the stream's uniforms."""
-        u = self.stream.take(len(q) * self.explorer.draws).reshape(len(q), self.explorer.draws)
-        return self.explorer.select_from(q, u)
-
-    def state_value(self, idx: Array, phi: Array) -> float:
-        """``V(x) = Σ_i ŵ_i(x) max_j q[i, j]`` over the firing rules ``idx``."""
-        return float(phi @ self.q[idx].max(axis=1))
+            return int(actions[0])
+        return actions[0].reshape(self.action_space.shape)
 
     # -- hooks -----------------------------------------------------------------------------------
     def on_episode_start(self, obs: Any, info: dict[str, Any]) -> None:
-        self.e[:] = 0.0
+        self.tables.start(_ROW, self._states(obs))
 
     def act(self, obs: Any) -> Any:
-        idx, phi = self.firing(obs)
-        k = self._explore(self.q[idx])
-        q_sa = float(phi @ self.q[idx, k])
-        self._step = (idx, phi, k, q_sa)
-        return self._action(idx, phi, k)
+        return self._action(self.tables.act(self._states(obs), np.array([self.explorer.level])))
 
     def observe(
         self,
@@ -209,24 +375,16 @@ class FQL(RulebaseLearner):
         truncated: bool,
         info: dict[str, Any],
     ) -> None:
-        idx, phi, k, q_sa = self._step
-        idx_next, phi_next = self.firing(next_obs)
-        if not len(idx):
-            return
-        v_next = 0.0 if terminated else self.state_value(idx_next, phi_next)
-        delta = float(reward) + self.config.gamma * v_next - q_sa
-        self.e *= self.config.gamma * self.config.trace_decay
-        self.e[idx, k] += phi
-        self.q += self.config.learning_rate * delta * self.e
+        rewards, ends = np.array([float(reward)]), np.array([terminated])
+        self.tables.observe(rewards, self._states(next_obs), ends)
+        self.tables.flush()
 
     def on_episode_end(self, terminated: bool, truncated: bool, info: dict[str, Any]) -> None:
         self.explorer.end_episode()
 
     def predict(self, obs: Any, deterministic: bool = True) -> Any:
-        idx, phi = self.firing(obs)
-        q = self.q[idx]
-        k = np.argmax(q, axis=1) if deterministic else self._explore(q)
-        return self._action(idx, phi, k)
+        levels = None if deterministic else np.array([self.explorer.level])
+        return self._action(self.tables.predict(self._states(obs), levels))
 
     # -- results and persistence -----------------------------------------------------------------
     def greedy_choices(self) -> Array:
@@ -266,125 +424,47 @@ class FQL(RulebaseLearner):
 class FQLPopulation(Population[FQL]):
     """``n_agents`` FQL learners trained together (:mod:`fuzzyrl.agents.population`).
 
-    FQL learns only its q tables, so the rulebase is the same for every member: one
-    ``fis.strengths`` call a step evaluates all members' states, and the choices, the values,
-    the traces and the updates run on the firing rules of all members at once. Each member's
-    choices are made from the uniforms of its own stream, as the single agent's
-    (:class:`~fuzzyrl.agents.population.MemberStreams`: its blocks stacked, one fancy index a
-    step), at its own ε or T.
+    FQL learns only its q tables, so the rulebase is the same for every member: the members'
+    batches of one are stacked into one :class:`FQLBatch` of ``B`` rows (one engine call a step
+    for all members' states). Each member's choices are made from the uniforms of its own
+    stream (:class:`~fuzzyrl.agents.population.MemberStreams`: its blocks stacked, one fancy
+    index a step), at its own ε or T.
 
-    Layout: ``q, e [J, B, R]``, candidates first, and a firing rule is ``(member, rule)`` flat
-    (``member · R + rule``). Gathering the firing rules' candidates, ``q.reshape(J, -1)[:,
-    flat]``, then gives ``[J, N]``, over whose first axis the maxima and the choices
-    (:meth:`Explorer.select_from <fuzzyrl.agents.exploration.Explorer.select_from>`) reduce
-    fast; the arithmetic is elementwise the single agent's, so the layout changes no number.
-
-    One engine call a step: a transition's update needs the strengths of the next states, and
-    where episodes restart the next step needs those of the new start states too. So
-    :meth:`observe` only keeps the transition, and its update is made (:meth:`_update`) by
-    whichever comes next — :meth:`start`, with one ``fis.strengths`` call on the next states
-    and the start states stacked, or :meth:`act`, :meth:`sync` — before anything reads ``q``
-    or clears a trace: the same numbers, one call fewer on the steps where episodes end.
+    :meth:`observe` leaves the update pending: where episodes restart, :meth:`start` then makes
+    it with one ``fis.strengths`` call on the next states and the start states stacked.
     """
 
     member_class: ClassVar[type[RulebaseLearner]] = FQL
     shared_parameters: ClassVar[bool] = True
 
     def begin(self) -> None:
-        m = self.members[0]
-        # [B, R, J] -> a C-contiguous [J, B, R] (its reshape(J, -1) must be a view)
-        self.q = np.ascontiguousarray(np.stack([a.q for a in self.batch]).transpose(2, 0, 1))
-        self.e = np.ascontiguousarray(np.stack([a.e for a in self.batch]).transpose(2, 0, 1))
-        self.candidates = m.candidates
-        self.w = np.zeros((len(self.batch), self.fis.n_rules))  # strengths of the current states
         self.streams = MemberStreams([a.stream for a in self.batch])
         self.levels = np.array([a.explorer.level for a in self.batch])  # ε or T a row
-        self._step: tuple[Array, Array, Array, Array, Array, Array] | None = None
-        self._pending: Transition | None = None  # observed, its update not yet made
+        self.tables = FQLBatch.stack(
+            [a.tables for a in self.batch], self.members[0], self.streams.take
+        )
 
     def finish(self) -> None:
         self.sync(np.arange(len(self.batch)))
 
     def sync(self, rows: Array) -> None:
-        self._update()
-        for r in rows:
-            self.batch[r].q[:] = self.q[:, r].T
-            self.batch[r].e[:] = self.e[:, r].T
+        self.tables.write_back(rows, [a.tables for a in self.batch])
         self.streams.write_back(rows)
 
     def keep(self, rows: Array) -> bool:
-        self._update()
-        # C-contiguous copies (a[:, rows] need not be; e.reshape(-1) must be a view)
-        self.q, self.e = (np.ascontiguousarray(a[:, rows]) for a in (self.q, self.e))
-        self.w, self.levels = self.w[rows], self.levels[rows]
+        self.tables.keep(rows)
+        self.levels = self.levels[rows]
         self.streams.keep(rows)
         return True
 
-    def _firing(self, w: Array) -> tuple[Array, Array, Array, Array]:
-        """Every firing rule, in member order: flat ``member · R + rule``, its member, its ŵ;
-        and the number of firing rules of each member (``w`` C-contiguous)."""
-        flat = (w != 0.0).ravel().nonzero()[0]  # np.flatnonzero(w), without its wrappers' µs
-        owner = flat // w.shape[1]
-        strength = w.ravel()[flat]
-        total = np.bincount(owner, weights=strength, minlength=len(w))
-        return flat, owner, strength / total[owner], np.bincount(owner, minlength=len(w))
-
     def start(self, rows: Array, X: Array) -> None:
-        if self._pending is None:
-            self.w[rows] = self.fis.strengths(X)
-        else:
-            self.w[rows] = self._update(X)
-        self.e[:, rows] = 0.0
+        self.tables.start(rows, X)
 
     def act(self, X: Array) -> Array:
-        self._update()
-        B, J = len(self.w), len(self.candidates)
-        flat, owner, phi, counts = self._firing(self.w)
-        m = self.members[0]
-        q = self.q.reshape(J, -1)[:, flat]  # [J, N]
-        u = self.streams.take(counts, m.explorer.draws)
-        k = m.explorer.select_from(q.T, u, self.levels[owner])
-        q_k = q.reshape(-1)[k * len(k) + np.arange(len(k))]  # q[k, n] (a flat take: faster)
-        q_sa = np.bincount(owner, weights=phi * q_k, minlength=B)
-        self._step = (flat, owner, phi, k, q_sa, counts > 0)
-        space = self.action_space
-        if m.discrete:
-            votes = np.bincount(owner * J + k, weights=phi, minlength=B * J).reshape(B, J)
-            actions = space.start + votes.argmax(axis=1)
-            for i in () if counts.all() else (counts == 0).nonzero()[0]:
-                actions[i] = space.start + self.batch[i].rng.integers(space.n)
-            return actions
-        a = np.bincount(owner, weights=phi * self.candidates[k], minlength=B).astype(float)
-        a[counts == 0] = m._default  # (bincount of no rows is an integer array)
-        return np.minimum(np.maximum(a[:, None], space.low), space.high).astype(space.dtype)
+        return self.tables.act(X, self.levels)
 
     def observe(self, t: Transition) -> None:
-        self._pending = t
-
-    def _update(self, X_start: Array | None = None) -> Array | None:
-        """Make the pending transition's update (if any); the strengths of the states
-        ``X_start`` (of the episodes about to start), computed in the same engine call."""
-        t, self._pending = self._pending, None
-        if t is None:
-            return None if X_start is None else self.fis.strengths(X_start)
-        flat, owner, phi, k, q_sa, fired = self._step
-        cfg = self.config
-        B = len(t.X_next)
-        both = t.X_next if X_start is None else np.concatenate([t.X_next, X_start])
-        w_all = self.fis.strengths(both)
-        self.w = w = np.ascontiguousarray(w_all[:B])
-        # V(x') = Σ_r w_r max_j q[r, j] / Σ_r w_r, dense over [B, R] (the rules that do not
-        # fire add 0): cheaper than gathering the firing rules again
-        total = w.sum(axis=1)
-        best = np.maximum.reduce(self.q, axis=0)  # max_j q [B, R]
-        v_next = (w * best).sum(axis=1) / np.where(total > 0.0, total, 1.0)
-        v_next[t.terminated] = 0.0
-        delta = t.rewards + cfg.gamma * v_next - q_sa
-        rows = slice(None) if fired.all() else fired  # a member on which no rule fired: no step
-        self.e[:, rows] *= cfg.gamma * cfg.trace_decay
-        self.e.reshape(-1)[k * w.size + flat] += phi  # e[k, member, rule] (unique cells)
-        self.q[:, rows] += (cfg.learning_rate * delta[rows])[:, None] * self.e[:, rows]
-        return None if X_start is None else w_all[B:]
+        self.tables.observe(t.rewards, t.X_next, t.terminated)
 
     def end(self, rows: Array) -> None:
         for r in rows:

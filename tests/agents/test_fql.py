@@ -43,14 +43,14 @@ def test_the_action_is_the_strength_weighted_sum_of_the_chosen_candidates():
     agent.q[:] = [[0.0, 0.0, 5.0], [0.0, 3.0, 0.0]]  # rule LO picks pos, rule HI picks half
     a = agent.act(np.array([0.25]))  # ŵ = (0.75, 0.25)
     assert a[0] == pytest.approx(0.75 * 1.0 + 0.25 * 0.5)  # not the most active rule's 1.0
-    idx, phi, k, q_sa = agent._step
-    assert idx.tolist() == [0, 1] and k.tolist() == [2, 1]
+    flat, owner, phi, k, q_sa, fired = agent.tables._step
+    assert flat.tolist() == [0, 1] and k.tolist() == [2, 1]
     assert q_sa == pytest.approx(0.75 * 5 + 0.25 * 3)
     assert agent.predict(np.array([0.25]))[0] == pytest.approx(0.875)
 
 
 def test_td_error_uses_the_next_states_strengths_and_traces_follow_the_choices():
-    agent = make(epsilon=0.0, gamma=0.5, learning_rate=0.1, trace_decay=0.8)
+    agent = make(epsilon=0.0, discount=0.5, learning_rate=0.1, trace_decay=0.8)
     agent.q[:] = [[0.0, 0.0, 2.0], [4.0, 0.0, 0.0]]
     agent.on_episode_start(np.array([0.0]), {})
     agent.act(np.array([0.0]))  # ŵ = (1, 0): k = (pos, neg); Q(x, a) = 2
@@ -73,7 +73,7 @@ def test_td_error_uses_the_next_states_strengths_and_traces_follow_the_choices()
 
 def test_truncation_bootstraps_termination_does_not():
     for terminated, expected in [(True, 0.1 * (1.0 - 0.0)), (False, 0.1 * (1.0 + 0.5 * 4.0))]:
-        agent = make(epsilon=0.0, gamma=0.5, learning_rate=0.1, trace_decay=0.0)
+        agent = make(epsilon=0.0, discount=0.5, learning_rate=0.1, trace_decay=0.0)
         agent.q[1, 0] = 4.0
         agent.q[0, 1] = 1e-9  # rule LO picks half
         agent.act(np.array([0.0]))
@@ -87,7 +87,7 @@ def test_boltzmann_exploration_is_per_rule():
     draws = []
     for _ in range(4000):
         agent.act(np.array([0.5]))
-        draws.append(agent._step[2])  # the candidates the two rules chose
+        draws.append(agent.tables._step[3])  # the candidates the two rules chose
     draws = np.array(draws)
     # each rule draws on its own: P(rule LO takes half) = 3/4, P(rule HI takes neg) = 4/5
     np.testing.assert_allclose((draws == [1, 0]).mean(axis=0), [0.75, 0.8], atol=0.025)
@@ -166,7 +166,7 @@ def test_fql_balances_cartpole_v1():
     # uniform stream alike; examples/fql_cartpole.py trains longer): seed 2 is the one
     env = gym.make("CartPole-v1")
     rb = load_rulebase(rulebase_path("fql_cartpole"))
-    cfg = FQLConfig(gamma=0.99, learning_rate=0.05, trace_decay=0.9, epsilon=0.0, q_init=100.0)
+    cfg = FQLConfig(discount=0.99, learning_rate=0.05, trace_decay=0.9, epsilon=0.0, q_init=100.0)
     agent = FQL(rb, env.observation_space, env.action_space, seed=2, config=cfg)
     before, _ = evaluate_policy(agent, env, n_episodes=5)
     learn(agent, env, total_episodes=20, progress_bar=False)
@@ -177,7 +177,7 @@ def test_fql_balances_cartpole_v1():
 def test_fql_solves_mountaincar_continuous():
     env = gym.make("MountainCarContinuous-v0")
     rb = load_rulebase(rulebase_path("fql_mountaincar"))
-    cfg = FQLConfig(gamma=0.99, learning_rate=0.1, trace_decay=0.9, epsilon=0.0, q_init=50.0)
+    cfg = FQLConfig(discount=0.99, learning_rate=0.1, trace_decay=0.9, epsilon=0.0, q_init=50.0)
     agent = FQL(rb, env.observation_space, env.action_space, seed=0, config=cfg)
     learn(agent, env, total_episodes=30, progress_bar=False)
     returns, lengths = evaluate_policy(agent, env, n_episodes=5)
