@@ -17,7 +17,8 @@ against the population of the same seeds (:mod:`fuzzyrl.agents.population`) for 
 
 Both populations are checked against the sequential runs (records, learned arrays and RNG
 states; 1e-9): ``identical`` in the results. PRL's learner is a component without an env
-(:func:`bench_prl`: a synthetic stream of candidates; its "vector" is the population). Times
+(:func:`bench_prl`: a synthetic stream of candidates; its "vector" is one ``PerceptionQ`` of
+``--agents`` rows). Times
 are CPU (process) time — the machine is shared; wall-clock is reported too. Each mode is timed
 ``--rounds`` times, the modes in turn within a round (a change of the machine's load then falls
 on all of them); the least time of each is reported, with the median and every round's (the
@@ -54,7 +55,7 @@ from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents.fql import FQL, FQLConfig, FQLPopulation
 from fuzzyrl.agents.garic import GARIC, GARICConfig, detune
 from fuzzyrl.agents.garic_population import GARICPopulation
-from fuzzyrl.agents.prl import PerceptionQ, PerceptionQPopulation, PRLConfig
+from fuzzyrl.agents.prl import PerceptionQ, PRLConfig
 from fuzzyrl.train.loop import learn
 
 TOL = 1e-9
@@ -102,7 +103,7 @@ LEARNERS: dict[str, tuple[type, type, str, Callable[..., Any], Callable[[], Any]
         "CartPole-v1",
         seeded_resets(CartPoleVectorEnv),
         lambda: load_rulebase(rulebase_path("fql_cartpole")),
-        FQLConfig(gamma=0.99, learning_rate=0.05, trace_decay=0.9, epsilon=0.1, q_init=100.0),
+        FQLConfig(discount=0.99, learning_rate=0.05, trace_decay=0.9, epsilon=0.1, q_init=100.0),
     ),
     "fql-boltzmann": (
         FQL,
@@ -111,7 +112,7 @@ LEARNERS: dict[str, tuple[type, type, str, Callable[..., Any], Callable[[], Any]
         seeded_resets(CartPoleVectorEnv),
         lambda: load_rulebase(rulebase_path("fql_cartpole")),
         FQLConfig(
-            gamma=0.99,
+            discount=0.99,
             learning_rate=0.05,
             trace_decay=0.9,
             exploration="boltzmann",
@@ -231,48 +232,40 @@ def bench(name: str, n_agents: int, steps: int, rounds: int) -> dict[str, Any]:
 def bench_prl(n_agents: int, steps: int, rounds: int, candidates: int = 8) -> dict[str, Any]:
     """PRL's learner on a stream of ``candidates`` random percepts a step (no env: a component).
 
-    Each of ``n_agents`` :class:`PerceptionQ` (tileworld perception rulebase, seeds 0, 1, ...)
-    scores its candidates, picks one (ε-greedy), is rewarded by the pick's first percept and
-    takes its TD(λ) step; sequentially, then as one :class:`PerceptionQPopulation`.
+    Each of ``n_agents`` learners (tileworld perception rulebase, seeds 0, 1, ...) scores its
+    candidates, picks one (ε-greedy), is rewarded by the pick's first percept and takes its
+    TD(λ) step; sequentially, as single :class:`PerceptionQ` learners (one row each), then as
+    one :class:`PerceptionQ` of ``n_agents`` rows (a generator a row).
     """
     rb = load_rulebase(rulebase_path("tileworld_perception"))
     config = PRLConfig(epsilon=0.1, trace_decay=0.5)
     world = np.random.default_rng(0).uniform(0.0, 1.0, (steps + 1, n_agents, candidates, 2))
-    rows = np.arange(n_agents)
+    never = np.zeros(n_agents, dtype=bool)
+
+    def train(q: PerceptionQ, rows: slice) -> PerceptionQ:
+        index = np.arange(n_agents)[rows]
+        for t in range(steps):
+            k, F = q.choose(world[t, rows])
+            reward = world[t, index, k, 0] - 0.5
+            q.update(F[np.arange(len(k)), k], reward, q.features(world[t + 1, rows]), never[rows])
+        return q
 
     def sequential() -> Callable[[], Any]:
-        learners = [PerceptionQ(rb, config, np.random.default_rng(s)) for s in rows]
-
-        def go() -> list[PerceptionQ]:
-            for i, q in enumerate(learners):
-                for t in range(steps):
-                    k, F = q.choose(world[t, i])
-                    q.update(F[k], world[t, i, k, 0] - 0.5, q.features(world[t + 1, i]))
-            return learners
-
-        return go
+        learners = [PerceptionQ(rb, config, np.random.default_rng(s)) for s in range(n_agents)]
+        return lambda: [train(q, slice(i, i + 1)) for i, q in enumerate(learners)]
 
     def population() -> Callable[[], Any]:
-        pop = PerceptionQPopulation(rb, config, [np.random.default_rng(s) for s in rows])
-        never = np.zeros(n_agents, dtype=bool)
-
-        def go() -> PerceptionQPopulation:
-            for t in range(steps):
-                k, F = pop.choose(world[t])
-                F_next = pop.features(world[t + 1])
-                pop.update(F[rows, k], world[t, rows, k, 0] - 0.5, F_next, never)
-            pop.sync()
-            return pop
-
-        return go
+        pop = PerceptionQ(rb, config, [np.random.default_rng(s) for s in range(n_agents)])
+        return lambda: train(pop, slice(None))
 
     times, outcomes = _measure(
         {"sequential": sequential, "vector": population}, rounds, n_agents * steps
     )
+    pop = outcomes["vector"]
     times["vector"]["identical"] = all(
-        np.allclose(m.theta, q.theta, rtol=TOL, atol=TOL)
-        and m.rng.bit_generator.state == q.rng.bit_generator.state
-        for m, q in zip(outcomes["vector"].members, outcomes["sequential"], strict=True)
+        np.allclose(theta, q.theta[0], rtol=TOL, atol=TOL)
+        and rng.bit_generator.state == q.draws.bit_generator.state
+        for theta, rng, q in zip(pop.theta, pop.draws.rngs, outcomes["sequential"], strict=True)
     )
     env = f"synthetic: {candidates} candidates a step"
     return {"env": env, "agents": n_agents, "steps": steps, "rounds": rounds, **times}

@@ -7,7 +7,7 @@ allocation and team motion policies separately, from a common reward
 the greedy policies over ``--eval-episodes`` evaluation episodes (the same evaluation worlds before
 and after learning); "before" is the initial rulebases' policy (every θ = 0, so every candidate
 ties and the tie-break is uniformly random). Training: ``--train-steps`` (ours: 20 000, 100
-episodes of 200 steps — at 6 000 the λ = 0 runs have not converged yet).
+episodes of 200 steps).
 
 Writes to ``--out``:
 
@@ -55,7 +55,13 @@ def run_one(
 ) -> tuple[float, float, CoevolutionaryPRLTeam]:
     """Evaluate, train and evaluate again one team; return before, after and the team."""
     env = sensor_allocation_v0.parallel_env()
-    team = CoevolutionaryPRLTeam(env.possible_agents, seed=seed, config=config)
+    agents = env.possible_agents
+    team = CoevolutionaryPRLTeam(
+        {a: env.observation_space(a) for a in agents},
+        {a: env.action_space(a) for a in agents},
+        seed=seed,
+        config=config,
+    )
 
     def performance() -> float:
         steps = eval_episodes * env.max_cycles
@@ -105,7 +111,7 @@ def main(argv: list[str] | None = None) -> None:
         action="append",
         default=[],
         metavar="KEY=VALUE",
-        help="override a CoevolutionaryPRLConfig field (repeatable), e.g. --set gamma=0.5",
+        help="override a CoevolutionaryPRLConfig field (repeatable), e.g. --set discount=0.5",
     )
     args = parser.parse_args(argv)
     overrides = parse_overrides(args.set)
@@ -123,9 +129,9 @@ def main(argv: list[str] | None = None) -> None:
             theta[f"{lam:g}"].append(
                 {name: policy.theta[0].tolist() for name, policy in team.policies.items()}
             )
-            for name, rulebases in team.rulebases().items():
+            for name, policy in team.policies.items():
                 dump_rulebase(
-                    rulebases[0],
+                    policy.rulebase(),
                     str(args.out / "rulebases" / f"lambda{lam:g}_seed{seed}_{name}.yaml"),
                 )
             print(f"λ {lam:g} seed {seed}: before {b:.3f} after {a:.3f}", flush=True)

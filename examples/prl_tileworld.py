@@ -54,7 +54,13 @@ def run_one(
     env = tileworld_v0.parallel_env(
         radius=radius, max_cycles=train_steps + test_steps, **env_kwargs
     )
-    team = MACFRLTeam(env.possible_agents, seed=seed, config=MACFRLConfig(kind=kind))
+    agents = env.possible_agents
+    team = MACFRLTeam(
+        {a: env.observation_space(a) for a in agents},
+        {a: env.action_space(a) for a in agents},
+        seed=seed,
+        config=MACFRLConfig(kind=kind),
+    )
     runner = Runner(team, env, seed)
     runner.run(train_steps, learn=True)
     rewards, crowd = [], []
@@ -66,7 +72,7 @@ def run_one(
 
 def consequents(team: MACFRLTeam) -> dict[str, float]:
     """The learned consequent of every rule, by rule text."""
-    rb = team.policy.rulebases()[0]
+    rb = team.policy.rulebase()
     out = rb.outputs[0]
     value = {t.name: float(t.params[0]) for t in out.terms}
     return {rule.text: value[rule.consequents[0].term] for rule in rb.rules}
@@ -120,7 +126,7 @@ def main(argv: list[str] | None = None) -> None:
             if kind in learned:
                 learned[kind].append(consequents(team))
                 dump_rulebase(
-                    team.policy.rulebases()[0],
+                    team.policy.rulebase(),
                     str(args.out / "rulebases" / f"{kind}_seed{seed}.yaml"),
                 )
         print(f"seed {seed}: " + ", ".join(f"{k} {scores[k][-1]:.3f}" for k in KINDS), flush=True)

@@ -1,8 +1,8 @@
 """Co-evolutionary perception-based RL: sensor allocation and team motion of vehicles.
 
 Source: H. R. Berenji, D. Vengerov & J. Ametha, "Co-evolutionary perception-based reinforcement
-learning for sensor allocation in autonomous vehicles", FUZZ-IEEE 2003 (the tutorial, seed
-``001``); ``spec/algorithms.md`` §4c, ``spec/experiments.md`` (sensor allocation).
+learning for sensor allocation in autonomous vehicles", FUZZ-IEEE 2003 (and its slides in H. R.
+Berenji's tutorial "Fuzzy reinforcement learning", FUZZ-IEEE 2007).
 
 Every vehicle k learns two policies *separately*, from a *common* reward (co-evolution):
 
@@ -14,7 +14,7 @@ Every vehicle k learns two policies *separately*, from a *common* reward (co-evo
    potential y2 where the direction leads (``sensor_motion.yaml``), scored on every direction.
 
 Each policy is a perception-based Q-function (:class:`fuzzyrl.agents.prl.PerceptionQ`, scored
-for all vehicles at once by :class:`fuzzyrl.agents.prl_team.TeamPolicy`)
+for all vehicles at once)
 ``Q(s, a, θ) = Σ_i θ^i w^i(s, a)`` (normalised rule applicability ``w``) learned by TD(λ)::
 
     δ_t = r_t + γ max_a Q(s_{t+1}, a, θ) − Q(s_t, a_t, θ)
@@ -28,9 +28,8 @@ explanation of its results (performance falls with larger λ, "decreased importa
 actions due to co-evolution with the second policy") rests on that.
 
 Multi-agent choice (ours): the vehicles are homogeneous and share one θ a policy (parameter
-sharing: the vehicles' TD steps applied in turn, one trace a vehicle;
-:class:`~fuzzyrl.agents.prl_team.TeamPolicy`); ``parameter_sharing=False`` gives every vehicle its
-own pair of θ.
+sharing: the vehicles' TD steps applied in turn, one trace a vehicle); ``parameter_sharing=False``
+gives every vehicle its own pair of θ.
 """
 
 from __future__ import annotations
@@ -40,6 +39,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from fuzzyrl import load_rulebase, rulebase_path
+from fuzzyrl.agents.base import LearnerConfig
 from fuzzyrl.agents.prl_team import PerceptionTeam, TeamConfig
 from fuzzyrl.fuzzy.model import RuleBase
 
@@ -62,8 +63,8 @@ class CoevolutionaryPRLConfig(TeamConfig):
     Exploration: ε-greedy with ε = 0.1 while training (ours, :class:`PRLConfig`'s default).
     """
 
-    #: discount factor γ (ours).
-    gamma: float = 0.9
+    #: discount γ (ours).
+    discount: float = 0.9
     #: learning rate α (ours).
     learning_rate: float = 0.05
     #: TD trace decay λ (the paper: 0, 0.5, 0.9).
@@ -73,52 +74,26 @@ class CoevolutionaryPRLConfig(TeamConfig):
 
 
 class CoevolutionaryPRLTeam(PerceptionTeam):
-    """The vehicles of ``envs.sensor_allocation_v0`` (a :class:`~fuzzyrl.train.parallel_loop.Team`).
+    """The vehicles of ``envs.sensor_allocation_v0``.
 
     Two decisions, :data:`POLICIES`: ``"sensor"`` (candidates: the targets) and ``"motion"``
-    (candidates: the 9 directions); an action is ``(target, direction)``.
-
-    Parameters
-    ----------
-    agents
-        The env's ``possible_agents``.
-    rulebases
-        ``{"sensor": ..., "motion": ...}`` (either may be left out); the inputs of each are, in
-        order, the columns of the observation's ``x`` (per candidate target) or ``y`` (per
-        direction). Default: the shipped ``sensor_allocation.yaml`` and ``sensor_motion.yaml``.
-    seed
-        Seeds the team's generator.
-    config
-        :class:`CoevolutionaryPRLConfig`.
+    (candidates: the 9 directions); an action is ``(target, direction)``. The inputs of each
+    policy's rulebase are, in order, the columns of the observation's ``x`` (per candidate
+    target) or ``y`` (per direction); by default the shipped ``sensor_allocation.yaml`` and
+    ``sensor_motion.yaml``. Parameters as :class:`PerceptionTeam`'s (an experiment file's
+    ``rulebase:`` is the sensor policy's).
     """
 
     name: ClassVar[str] = "coevolutionary_prl"
-    config_class: ClassVar[type[TeamConfig]] = CoevolutionaryPRLConfig
+    config_class: ClassVar[type[LearnerConfig]] = CoevolutionaryPRLConfig
+    experiment_policy: ClassVar[str] = "sensor"
     config: CoevolutionaryPRLConfig
 
-    def __init__(
-        self,
-        agents: list[str],
-        rulebases: dict[str, RuleBase] | None = None,
-        seed: int = 0,
-        config: CoevolutionaryPRLConfig | None = None,
-    ) -> None:
-        from fuzzyrl import load_rulebase, rulebase_path
-
-        given = rulebases or {}
-        chosen = {
-            policy: given.get(policy) or load_rulebase(rulebase_path(shipped))
+    def default_rulebases(self) -> dict[str, RuleBase]:
+        return {
+            policy: load_rulebase(rulebase_path(shipped))
             for policy, (shipped, _) in POLICIES.items()
         }
-        super().__init__(agents, chosen, seed, config or CoevolutionaryPRLConfig())
-
-    @classmethod
-    def for_experiment(
-        cls, agents: list[str], rulebase: RuleBase, seed: int, config: CoevolutionaryPRLConfig
-    ) -> CoevolutionaryPRLTeam:
-        """The team of a multi-agent experiment file: its ``rulebase`` is the sensor-allocation
-        one, the motion policy is the shipped ``sensor_motion.yaml``."""
-        return cls(agents, {"sensor": rulebase}, seed=seed, config=config)
 
     def percepts(self, observations: Observations, policy: str) -> Array:
         """The candidates' features of ``policy`` for every vehicle, ``[N, C, 2]``."""

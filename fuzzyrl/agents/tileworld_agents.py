@@ -2,8 +2,8 @@
 
 Source: D. Vengerov, H. R. Berenji & A. Vengerov, "Adaptive coordination among fuzzy
 reinforcement learning agents performing distributed dynamic load balancing", FUZZ-IEEE 2002
-(the tutorial, seed ``001``: "Adaptive Coordination Among Fuzzy Reinforcement Learning Agents");
-``spec/algorithms.md`` §4c, ``spec/experiments.md`` (tileworld).
+(and its slides "Adaptive Coordination Among Fuzzy Reinforcement Learning Agents" in H. R.
+Berenji's tutorial "Fuzzy reinforcement learning", FUZZ-IEEE 2007).
 
 Each agent evaluates the 8 cells ``L_i`` adjacent to its own (the paper's "agents evaluate 8
 adjacent locations"; ``allow_stay`` adds its own cell, ours) from their perceived features and
@@ -12,8 +12,8 @@ agent potential at L_i is SMALL THEN the Q-value of moving to L_i is q_k") of st
 ``μ_k(L_i)``, normalised over the rules (``w_k = μ_k / Σ_k' μ_k'``, the normalised applicability
 of the tutorial's perception-based Q-learning),
 
-* ``Q(s, L_i) = Σ_k w_k(L_i) q_k`` (:class:`fuzzyrl.agents.prl.PerceptionQ`, all agents' candidates
-  scored in one engine call by :class:`fuzzyrl.agents.prl_team.TeamPolicy`);
+* ``Q(s, L_i) = Σ_k w_k(L_i) q_k`` (:class:`fuzzyrl.agents.prl.PerceptionQ`, all agents'
+  candidates scored in one engine call);
 * fuzzy Q-learning: ``δ_t = r_t + γ max_i Q(s_{t+1}, L_i) − Q(s_t, L_{a_t})`` and
   ``q_k ← q_k + α δ_t e_k`` with the trace ``e ← γλ e + w(s_t, L_{a_t})`` (λ = 0 by default:
   the one-step Q-learning of the paper, ``q_k ← q_k + α δ_t w_k(s_t, a_t)``);
@@ -44,7 +44,10 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from fuzzyrl.agents.prl_team import PerceptionTeam, TeamConfig, TeamPolicy
+from fuzzyrl import load_rulebase, rulebase_path
+from fuzzyrl.agents.base import LearnerConfig
+from fuzzyrl.agents.prl import PerceptionQ
+from fuzzyrl.agents.prl_team import PerceptionTeam, TeamConfig
 from fuzzyrl.fuzzy.model import RuleBase
 
 Array = np.ndarray
@@ -69,8 +72,8 @@ class MACFRLConfig(TeamConfig):
     Exploration: ε-greedy with ε = 0.1 while training (ours, :class:`PRLConfig`'s default).
     """
 
-    #: discount factor γ (ours).
-    gamma: float = 0.5
+    #: discount γ (ours).
+    discount: float = 0.5
     #: learning rate α (ours).
     learning_rate: float = 0.1
     #: trace decay λ (0: the one-step fuzzy Q-learning of the paper).
@@ -83,60 +86,38 @@ class MACFRLConfig(TeamConfig):
 
 def default_rulebase(kind: str) -> RuleBase:
     """The shipped perception rulebase of an agent ``kind``."""
-    from fuzzyrl import load_rulebase, rulebase_path
-
     if kind not in KINDS:
         raise ValueError(f"unknown tileworld agent kind '{kind}': one of {', '.join(KINDS)}")
     return load_rulebase(rulebase_path(_RULEBASES[kind]))
 
 
 class MACFRLTeam(PerceptionTeam):
-    """The agents of one tileworld team (a :class:`fuzzyrl.train.parallel_loop.Team`).
+    """The agents of one tileworld team: one decision, ``"move"``, whose candidates are the cells
+    the moves lead to.
 
-    One decision, ``"move"``: its candidates are the cells the moves lead to.
-
-    Parameters
-    ----------
-    agents
-        The env's ``possible_agents``.
-    rulebase
-        The perception rulebase; its input names are keys of the observation (per-move arrays of
-        ``envs.tileworld_v0``: ``demand_potential``, ``agent_potential``). Default: the shipped
-        rulebase of ``config.kind``.
-    seed
-        Seeds the team's generator (exploration, tie-breaks, random moves).
-    config
-        :class:`MACFRLConfig`.
+    The perception rulebase's input names are keys of the observation (per-move arrays of
+    ``envs.tileworld_v0``: ``demand_potential``, ``agent_potential``); by default it is the
+    shipped rulebase of ``config.kind``. Parameters as :class:`PerceptionTeam`'s (``rulebases``:
+    ``{"move": ...}``).
     """
 
     name: ClassVar[str] = "mac_frl"
-    config_class: ClassVar[type[TeamConfig]] = MACFRLConfig
+    config_class: ClassVar[type[LearnerConfig]] = MACFRLConfig
+    experiment_policy: ClassVar[str] = "move"
     config: MACFRLConfig
 
-    def __init__(
-        self,
-        agents: list[str],
-        rulebase: RuleBase | None = None,
-        seed: int = 0,
-        config: MACFRLConfig | None = None,
-    ) -> None:
-        config = config or MACFRLConfig()
-        rulebase = rulebase or default_rulebase(config.kind)
-        super().__init__(agents, {"move": rulebase}, seed, config)
+    def _setup(self) -> None:
         if self.config.kind not in KINDS:
             raise ValueError(f"unknown kind '{self.config.kind}': one of {', '.join(KINDS)}")
-        self.inputs = rulebase.input_names
+        super()._setup()
+        self.percept_names = self.policy.fis.rulebase.input_names
         self.moves = np.arange(0 if self.config.allow_stay else 1, 9)
 
-    @classmethod
-    def for_experiment(
-        cls, agents: list[str], rulebase: RuleBase, seed: int, config: MACFRLConfig
-    ) -> MACFRLTeam:
-        """The team of a multi-agent experiment file (its ``rulebase`` is the perception one)."""
-        return cls(agents, rulebase, seed=seed, config=config)
+    def default_rulebases(self) -> dict[str, RuleBase]:
+        return {"move": default_rulebase(self.config.kind)}
 
     @property
-    def policy(self) -> TeamPolicy:
+    def policy(self) -> PerceptionQ:
         """The team's one decision."""
         return self.policies["move"]
 
@@ -149,7 +130,7 @@ class MACFRLTeam(PerceptionTeam):
         """The rulebase's inputs at every candidate move of every agent, ``[N, C, n_inputs]``."""
         return np.stack(
             [
-                np.stack([observations[a][name][self.moves] for name in self.inputs], axis=-1)
+                np.stack([observations[a][name][self.moves] for name in self.percept_names], -1)
                 for a in self.agents
             ]
         )
@@ -177,9 +158,10 @@ class MACFRLTeam(PerceptionTeam):
         next_observations: Observations,
         terminations: dict[str, bool],
         truncations: dict[str, bool],
+        infos: dict[str, Any],
     ) -> None:
         """One fuzzy Q-learning step of every agent (in turn, on the shared q when shared)."""
         if self.learns:
             super().observe(
-                observations, actions, rewards, next_observations, terminations, truncations
+                observations, actions, rewards, next_observations, terminations, truncations, infos
             )

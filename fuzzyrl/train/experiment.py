@@ -662,7 +662,7 @@ def train_command(path: str, out: str | None = None, progress_bar: bool = True) 
     exp = load_experiment(path)
     folder = Path(out) if out is not None else exp.out
     try:
-        if getattr(AGENTS[exp.agent], "parallel", False):  # a PettingZoo team
+        if AGENTS[exp.agent].multi_agent:  # a PettingZoo team
             return parallel_loop.train_command(exp, folder, progress_bar=progress_bar)
         results = run_all(exp, folder, progress_bar=progress_bar)
     except ValueError as err:  # the agent refuses the rulebase / spaces (e.g. an input missing)

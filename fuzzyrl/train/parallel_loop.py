@@ -1,11 +1,13 @@
-"""The PettingZoo parallel loop: drives a ``ParallelEnv`` with a :class:`Team` of agents.
+"""The PettingZoo parallel loop: drives a ``ParallelEnv`` with a multi-agent learner (a team).
 
 :func:`fuzzyrl.train.loop.run` drives one Gymnasium agent; a multi-agent env asks every live agent
-for an action at once and answers with per-agent dicts. One step here::
+for an action at once and answers with per-agent dicts. A team is a
+:class:`~fuzzyrl.agents.base.Learner` with ``multi_agent = True``; one step here::
 
     actions = team.act(observations)              # or team.predict(observations) when testing
     next_observations, rewards, terminations, truncations, infos = env.step(actions)
-    team.observe(observations, actions, rewards, next_observations, terminations, truncations)
+    team.observe(observations, actions, rewards, next_observations, terminations, truncations,
+                 infos)
 
 A :class:`Runner` keeps one env and one team across calls, so that a protocol can train for some
 steps and then test, without learning, on the steps that follow in the *same* episode (the MAC-FRL
@@ -17,7 +19,7 @@ terminated or truncated) the next call resets the env with
 Multi-agent experiment files
 ----------------------------
 ``fuzzyrl train EXPERIMENT.yaml`` runs a *team* (an ``agent:`` of :data:`fuzzyrl.agents.AGENTS`
-whose class has ``parallel = True``) on a PettingZoo env named by its module (``env:
+whose class has ``multi_agent = True``) on a PettingZoo env named by its module (``env:
 envs.tileworld_v0``, a module with a ``parallel_env(**env_kwargs)`` factory), with the keys of
 :mod:`fuzzyrl.train.experiment` (``rulebase``, ``config``, ``seeds``, ``total_steps``, ``out``)::
 
@@ -36,7 +38,7 @@ with ``n_episodes``, on that many fresh evaluation episodes (``stream`` 1; ``max
 their length). Run folder: ``config.yaml``; ``summary.json`` (per seed: steps, seconds, the team
 reward per step of training and of the last evaluation); ``learning_curve.png`` (team reward
 per evaluation); ``seed_<s>/eval.csv`` (one row an evaluation) and ``seed_<s>/tuned*.yaml`` (the
-learned rulebases, :meth:`Team.rulebases`).
+learned rulebases, :meth:`~fuzzyrl.agents.base.Learner.rulebases`).
 """
 
 from __future__ import annotations
@@ -46,54 +48,28 @@ import importlib.util
 import json
 import time
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from fuzzyrl.train.records import episode_seed
 
 if TYPE_CHECKING:  # pragma: no cover
+    from fuzzyrl.agents.base import Learner
     from fuzzyrl.train.experiment import Experiment
 
 Observations = dict[str, Any]
 
-__all__ = ["Runner", "Team", "is_parallel_env", "run_parallel_experiment", "train_command"]
-
-
-class Team(Protocol):
-    """What the loop needs from the learners of a multi-agent env (one object for all agents)."""
-
-    def on_episode_start(self, observations: Observations) -> None:
-        """An episode begins (reset eligibility traces and the like)."""
-
-    def act(self, observations: Observations) -> dict[str, Any]:
-        """One action per live agent, exploration included (used while learning)."""
-
-    def observe(
-        self,
-        observations: Observations,
-        actions: dict[str, Any],
-        rewards: dict[str, float],
-        next_observations: Observations,
-        terminations: dict[str, bool],
-        truncations: dict[str, bool],
-    ) -> None:
-        """Learn from one joint transition (Gymnasium's terminated/truncated semantics)."""
-
-    def predict(self, observations: Observations) -> dict[str, Any]:
-        """One action per live agent, without exploration or learning (used when testing)."""
-
-    def rulebases(self) -> dict[str, list[Any]]:
-        """The learned rulebases: for every decision (policy) name, one or one an agent."""
+__all__ = ["Runner", "is_parallel_env", "run_parallel_experiment", "train_command"]
 
 
 class Runner:
-    """Steps a PettingZoo ``ParallelEnv`` with a :class:`Team`, across calls and episodes.
+    """Steps a PettingZoo ``ParallelEnv`` with a team, across calls and episodes.
 
     Parameters
     ----------
     team
-        The learners.
+        The multi-agent learner.
     env
         The ``ParallelEnv``; its ``possible_agents`` order is the column order of the rewards.
     seed
@@ -102,7 +78,7 @@ class Runner:
         0 for a training run, 1 for an evaluation run (independent resets).
     """
 
-    def __init__(self, team: Team, env: Any, seed: int, stream: int = 0) -> None:
+    def __init__(self, team: Learner, env: Any, seed: int, stream: int = 0) -> None:
         self.team = team
         self.env = env
         self.seed = int(seed)
@@ -112,18 +88,19 @@ class Runner:
         self._observations: Observations | None = None
 
     def _reset(self) -> Observations:
-        observations, _ = self.env.reset(
+        observations, infos = self.env.reset(
             seed=episode_seed(self.seed, self.episodes, stream=self.stream)
         )
         self.episodes += 1
-        self.team.on_episode_start(observations)
+        self.team.on_episode_start(observations, infos)
         return observations
 
     def run(self, steps: int, learn: bool) -> np.ndarray:
         """Play ``steps`` joint steps; return the rewards, ``[steps, n_agents]`` (0 once dead).
 
-        ``learn=True`` acts with :meth:`Team.act` and calls :meth:`Team.observe`; ``learn=False``
-        acts with :meth:`Team.predict` and learns nothing. The episode in progress continues from
+        ``learn=True`` acts with the team's ``act`` and calls its ``observe`` (and
+        ``on_episode_end`` where the episode ends); ``learn=False`` acts with its ``predict`` and
+        learns nothing. The episode in progress continues from
         the previous call; a new one starts (reset) whenever the env has no live agent left.
         """
         agents = list(self.env.possible_agents)
@@ -133,11 +110,15 @@ class Runner:
             if observations is None or not self.env.agents:
                 observations = self._reset()
             actions = self.team.act(observations) if learn else self.team.predict(observations)
-            next_obs, reward, terminations, truncations, _ = self.env.step(actions)
+            next_obs, reward, terminations, truncations, infos = self.env.step(actions)
             if learn:
                 self.team.observe(
-                    observations, actions, reward, next_obs, terminations, truncations
+                    observations, actions, reward, next_obs, terminations, truncations, infos
                 )
+                self.team.num_timesteps += 1
+                if not self.env.agents:
+                    self.team.on_episode_end(terminations, truncations, infos)
+                    self.team.num_episodes += 1
             rewards[t] = [reward.get(agent, 0.0) for agent in agents]
             observations = next_obs
             self.steps += 1
@@ -156,21 +137,6 @@ def is_parallel_env(name: str) -> bool:
     except (ImportError, ValueError):
         return False
     return hasattr(importlib.import_module(name), "parallel_env")
-
-
-def _named_rulebases(team: Team) -> dict[str, Any]:
-    """``{file stem: rulebase}`` of the team's learned rulebases (``tuned[_policy][_i]``)."""
-    learned = team.rulebases()
-    out = {}
-    for policy, rulebases in learned.items():
-        for i, rb in enumerate(rulebases):
-            parts = [
-                "tuned",
-                policy if len(learned) > 1 else "",
-                str(i) if len(rulebases) > 1 else "",
-            ]
-            out["_".join(p for p in parts if p)] = rb
-    return out
 
 
 def _evaluate(runner: Runner, every: dict[str, int], seed: int) -> float:
@@ -200,7 +166,7 @@ def run_parallel_experiment(
     from fuzzyrl.train.curves import plot_learning_curve
 
     cls = AGENTS[exp.agent]
-    if not getattr(cls, "parallel", False) or not is_parallel_env(exp.env):
+    if not cls.multi_agent or not is_parallel_env(exp.env):
         raise ValueError(
             f"agent '{exp.agent}' and env '{exp.env}': a team (mac_frl, coevolutionary_prl) "
             "runs on a PettingZoo module (envs.tileworld_v0), a single agent on a Gymnasium id"
@@ -216,7 +182,14 @@ def run_parallel_experiment(
     for seed in exp.seeds:
         env = module.parallel_env(**exp.env_kwargs)
         config = cls.config_class.from_dict(exp.config)
-        team = cls.for_experiment(env.possible_agents, exp.load_rulebase(), seed, config)
+        agents = env.possible_agents
+        team = cls.build(
+            {a: env.observation_space(a) for a in agents},
+            {a: env.action_space(a) for a in agents},
+            seed,
+            config,
+            exp.load_rulebase(),
+        )
         runner = Runner(team, env, seed)
         start = time.perf_counter()
         rows, trained = [], 0
@@ -236,7 +209,7 @@ def run_parallel_experiment(
                 print(f"{exp.name} seed {seed}: {trained} steps, evaluation {score:.4g}")
         seed_dir = folder / f"seed_{seed}"
         write_csv(seed_dir / "eval.csv", rows)
-        for stem, rb in _named_rulebases(team).items():
+        for stem, rb in team.rulebases().items():
             atomic_write(seed_dir / f"{stem}.yaml", dump_rulebase(rb))
         curves.append([r["eval_reward_per_step"] for r in rows])
         summary[str(seed)] = {

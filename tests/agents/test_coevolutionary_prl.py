@@ -19,13 +19,23 @@ def observation(x: list[list[float]], y: list[list[float]]) -> dict[str, np.ndar
 OBS = observation([[0.0, 0.0], [3.0, 0.0]], [[4.0, 2.0], [0.0, 2.0]])
 
 
+def team_of(agents: list[str], seed: int = 0, **cfg) -> CoevolutionaryPRLTeam:
+    """A team of the named vehicles, with the sensor-allocation env's spaces."""
+    env = sensor_allocation_v0.parallel_env()
+    obs, act = env.observation_space("vehicle_0"), env.action_space("vehicle_0")
+    config = CoevolutionaryPRLConfig(**cfg)
+    return CoevolutionaryPRLTeam(
+        dict.fromkeys(agents, obs), dict.fromkeys(agents, act), seed, config
+    )
+
+
 @pytest.mark.parametrize("team_reward", [False, True])
 def test_both_policies_learn_from_the_common_reward(team_reward):
-    config = CoevolutionaryPRLConfig(learning_rate=0.5, gamma=0.0, team_reward=team_reward)
-    team = CoevolutionaryPRLTeam(["v0", "v1"], seed=0, config=config)
+    team = team_of(["v0", "v1"], learning_rate=0.5, discount=0.0, team_reward=team_reward)
     obs = {"v0": OBS, "v1": OBS}
     actions = {"v0": np.array([1, 0]), "v1": np.array([0, 1])}
-    team.observe(obs, actions, {"v0": 1.0, "v1": 3.0}, obs, dict.fromkeys(obs, False), {})
+    ends = dict.fromkeys(obs, False)
+    team.observe(obs, actions, {"v0": 1.0, "v1": 3.0}, obs, ends, ends, {})
     r0, r1 = (4.0, 4.0) if team_reward else (1.0, 3.0)
     # γ = 0: θ += α r w, the vehicles in turn on the shared θ (δ of v1 sees v0's step)
     # sensor: v0 chose target 1 (x1 LARGE, x2 SMALL: rule 3), v1 target 0 (SMALL, SMALL: rule 1)
@@ -35,29 +45,28 @@ def test_both_policies_learn_from_the_common_reward(team_reward):
 
 
 def test_traces_follow_each_vehicle_and_are_cleared_at_an_episode_start():
-    config = CoevolutionaryPRLConfig(learning_rate=0.0, gamma=0.5, trace_decay=0.5)
-    team = CoevolutionaryPRLTeam(["v0", "v1"], seed=0, config=config)
+    team = team_of(["v0", "v1"], learning_rate=0.0, discount=0.5, trace_decay=0.5)
     obs = {"v0": OBS, "v1": OBS}
+    ends = dict.fromkeys(obs, False)
     for chosen in ([1, 0], [0, 0]):
         actions = {"v0": np.array([chosen[0], 0]), "v1": np.array([chosen[1], 0])}
-        team.observe(obs, actions, dict.fromkeys(obs, 0.0), obs, dict.fromkeys(obs, False), {})
-    v0, v1 = (learner.e for learner in team.policies["sensor"].learners)
+        team.observe(obs, actions, dict.fromkeys(obs, 0.0), obs, ends, ends, {})
+    v0, v1 = team.policies["sensor"].e
     np.testing.assert_allclose(v0, [1.0, 0, 0.25, 0])  # rule 3 then rule 1: γλ · w3 + w1
     np.testing.assert_allclose(v1, [1.25, 0, 0, 0])  # rule 1 twice
-    team.on_episode_start(obs)
-    assert not any(learner.e.any() for p in team.policies.values() for learner in p.learners)
+    team.on_episode_start(obs, {})
+    assert not any(p.e.any() for p in team.policies.values())
 
 
 def test_greedy_choices_follow_the_learned_consequents():
-    team = CoevolutionaryPRLTeam(["v0"], seed=0)
-    sensor, motion = (team.policies[p].learners[0].fis for p in ("sensor", "motion"))
-    sensor.params[sensor.param_index("value", "theta3")] = 1.0  # x1 LARGE and x2 SMALL
-    motion.params[motion.param_index("value", "theta2")] = 1.0  # y1 SMALL and y2 LARGE
+    team = team_of(["v0"])
+    team.policies["sensor"].theta[0, 2] = 1.0  # theta3: x1 LARGE and x2 SMALL
+    team.policies["motion"].theta[0, 1] = 1.0  # theta2: y1 SMALL and y2 LARGE
     action = team.predict({"v0": OBS})["v0"]
     assert action.tolist() == [1, 1]
     env = sensor_allocation_v0.parallel_env()
     obs, _ = env.reset(seed=0)
-    team = CoevolutionaryPRLTeam(env.possible_agents, seed=0)
+    team = team_of(env.possible_agents)
     actions = team.act(obs)
     assert all(env.action_space(a).contains(actions[a]) for a in env.agents)
 
@@ -71,8 +80,7 @@ def test_learning_raises_team_performance():
     env = sensor_allocation_v0.parallel_env()
     gains = []
     for seed in range(2):
-        config = CoevolutionaryPRLConfig(trace_decay=0.9)
-        team = CoevolutionaryPRLTeam(env.possible_agents, seed=seed, config=config)
+        team = team_of(env.possible_agents, seed=seed, trace_decay=0.9)
         before = performance(team, env, seed, 400)
         Runner(team, env, seed).run(4000, learn=True)
         gains.append(performance(team, env, seed, 400) / before)

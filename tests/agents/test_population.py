@@ -16,7 +16,7 @@ from fuzzyrl.agents.fql import FQL, FQLConfig, FQLPopulation
 from fuzzyrl.agents.garic import GARIC, GARICConfig, detune
 from fuzzyrl.agents.garic_population import GARICPopulation
 from fuzzyrl.agents.population import MemberDraws, MemberStreams
-from fuzzyrl.agents.prl import PerceptionQ, PerceptionQPopulation, PRLConfig
+from fuzzyrl.agents.prl import PerceptionQ, PRLConfig
 from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.train.callbacks import Callback, CheckpointCallback, CSVLogger, StopOnThreshold
 from fuzzyrl.train.loop import learn
@@ -209,44 +209,43 @@ def test_member_streams_give_each_member_what_its_own_stream_gives():
     "config",
     [
         PRLConfig(epsilon=0.2, trace_decay=0.5),
-        PRLConfig(exploration="boltzmann", temperature=0.5, trace_decay=0.9, gamma=0.8),
+        PRLConfig(exploration="boltzmann", temperature=0.5, trace_decay=0.9, discount=0.8),
     ],
     ids=["epsilon", "boltzmann"],
 )
-def test_perception_q_population_members_equal_the_single_learners(config):
+def test_perception_q_rows_equal_the_single_learners(config):
+    # one PerceptionQ of B rows, a generator a row, against B single learners (B = 1)
     rb = load_rulebase(rulebase_path("tileworld_perception"))
     seeds, n, T = (4, 9, 30), 8, 60
-    pop = PerceptionQPopulation(rb, config, [np.random.default_rng(s) for s in seeds])
+    rows = np.arange(len(seeds))
+    pop = PerceptionQ(rb, config, [np.random.default_rng(s) for s in seeds])
     singles = [PerceptionQ(rb, config, np.random.default_rng(s)) for s in seeds]
     world = np.random.default_rng(0)  # the candidates' percepts and the rewards
     X = world.uniform(0.0, 1.0, (len(seeds), n, 2))
-    pop.start_episode()
-    for q in singles:
-        q.start_episode()
     for t in range(T):
         explore = t % 10 != 9
         k, F = pop.choose(X, explore=explore)
         X_next = world.uniform(0.0, 1.0, X.shape)
-        rewards = X[np.arange(len(seeds)), k, 0] - 0.5  # rewarded for a high demand potential
+        rewards = X[rows, k, 0] - 0.5  # rewarded for a high demand potential
         terminal = np.full(len(seeds), t % 20 == 19)
-        delta = pop.update(F[np.arange(len(seeds)), k], rewards, pop.features(X_next), terminal)
+        delta = pop.update(F[rows, k], rewards, pop.features(X_next), terminal)
         for i, q in enumerate(singles):
-            k_i, F_i = q.choose(X[i], explore=explore)
-            assert k_i == k[i]
-            np.testing.assert_allclose(F_i, F[i], rtol=TOL, atol=TOL)
-            nxt = None if terminal[i] else q.features(X_next[i])
-            assert q.update(F_i[k_i], rewards[i], nxt) == pytest.approx(delta[i], abs=TOL)
+            k_i, F_i = q.choose(X[i : i + 1], explore=explore)
+            assert k_i.tolist() == [k[i]]
+            np.testing.assert_allclose(F_i[0], F[i], rtol=TOL, atol=TOL)
+            one = slice(i, i + 1)
+            d = q.update(F_i[:, k[i]], rewards[one], q.features(X_next[one]), terminal[one])
+            assert d[0] == pytest.approx(delta[i], abs=TOL)
         if terminal[0]:
-            pop.start_episode(np.arange(len(seeds)))
+            pop.start_episode()
             for q in singles:
                 q.start_episode()
         X = X_next
-    pop.sync()
-    for member, single, theta in zip(pop.members, singles, pop.theta, strict=True):
-        np.testing.assert_allclose(member.theta, single.theta, rtol=TOL, atol=TOL)
-        np.testing.assert_allclose(theta, single.theta, rtol=TOL, atol=TOL)
-        np.testing.assert_allclose(member.e, single.e, rtol=TOL, atol=TOL)
-        assert member.rng.bit_generator.state == single.rng.bit_generator.state
+    for theta, e, single in zip(pop.theta, pop.e, singles, strict=True):
+        np.testing.assert_allclose(theta, single.theta[0], rtol=TOL, atol=TOL)
+        np.testing.assert_allclose(e, single.e[0], rtol=TOL, atol=TOL)
+    for draws, single in zip(pop.draws.rngs, singles, strict=True):
+        assert draws.bit_generator.state == single.draws.bit_generator.state
     assert not np.allclose(pop.theta, 0.0)  # learned
     assert not np.allclose(pop.theta[0], pop.theta[1])  # independently
 
@@ -330,7 +329,7 @@ class _CountingFQL(FQL):
     unfired = 0
 
     def act(self, obs):
-        self.unfired += not len(self.firing(obs)[0])
+        self.unfired += not self.fis.strengths(self.inputs(obs)).any()
         return super().act(obs)
 
 

@@ -7,6 +7,7 @@ import pytest
 
 from fuzzyrl import load_rulebase
 from fuzzyrl.agents.prl import PerceptionQ, PRLConfig
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 
 PERCEPTION = """
 name: perception
@@ -35,50 +36,72 @@ def make(**cfg):
     return PerceptionQ(rb, PRLConfig(**cfg), np.random.default_rng(0))
 
 
-def test_q_is_the_engines_tsk_output_and_candidates_are_one_batch():
+def test_q_is_the_learned_rulebases_tsk_output_and_candidates_are_one_batch():
     pq = make()
-    pq.fis.params[pq._theta_index] = [1.0, -2.0, 3.0, 0.5]
-    X = np.random.default_rng(1).random((8, 2))
+    pq.theta[0] = [1.0, -2.0, 3.0, 0.5]
+    X = np.random.default_rng(1).random((1, 8, 2))
     F = pq.features(X)
-    assert F.shape == (8, 4)
-    np.testing.assert_allclose(F.sum(axis=1), 1.0)  # normalised applicabilities
-    np.testing.assert_allclose(pq.values(F), pq.fis(X)[:, 0], atol=1e-12)
+    assert F.shape == (1, 8, 4)
+    np.testing.assert_allclose(F.sum(axis=-1), 1.0)  # normalised applicabilities
+    learned = CompiledFIS(pq.rulebase())
+    np.testing.assert_allclose(pq.values(F)[0], learned(X[0])[:, 0], atol=1e-12)
     calls = []
     original = pq.fis.strengths
     pq.fis.strengths = lambda X: calls.append(len(X)) or original(X)
+    X = np.random.default_rng(2).random((1, 8, 2))
     k, _ = pq.choose(X, explore=False)
     assert calls == [8]  # all candidates in one engine call
-    assert k == int(np.argmax(pq.fis(X)[:, 0]))
+    pq.choose(X)
+    assert calls == [8]  # the last features are kept
+    assert k.tolist() == [int(np.argmax(learned(X[0])[:, 0]))]
 
 
 def test_td_lambda_step_by_hand():
-    pq = make(gamma=0.5, learning_rate=0.5, trace_decay=0.5)
-    f0 = np.array([1.0, 0.0, 0.0, 0.0])
-    f1 = np.array([[0.0, 1.0, 0.0, 0.0]])
-    d = pq.update(f0, 1.0, f1)  # δ = 1: θ1 = 0.5
-    assert d == 1.0 and pq.theta.tolist() == [0.5, 0.0, 0.0, 0.0]
-    d = pq.update(f1[0], 0.0, None)  # terminal: δ = 0 - 0 = 0
-    assert d == 0.0
-    d = pq.update(f1[0], 2.0, None)  # δ = 2; e = 0.25·(0.25·f0 + f1) + f1
-    np.testing.assert_allclose(pq.e, [0.0625, 1.25, 0, 0])
-    np.testing.assert_allclose(pq.theta, [0.5 + 0.0625, 1.25, 0, 0])
+    pq = make(discount=0.5, learning_rate=0.5, trace_decay=0.5)
+    f0 = np.array([[1.0, 0.0, 0.0, 0.0]])
+    f1 = np.array([[[0.0, 1.0, 0.0, 0.0]]])
+    go, stop = np.array([False]), np.array([True])
+    d = pq.update(f0, [1.0], f1, go)  # δ = 1: θ1 = 0.5
+    assert d.tolist() == [1.0] and pq.theta.tolist() == [[0.5, 0.0, 0.0, 0.0]]
+    d = pq.update(f1[0], [0.0], f1, stop)  # terminal: δ = 0 - 0 = 0
+    assert d.tolist() == [0.0]
+    d = pq.update(f1[0], [2.0], f1, stop)  # δ = 2; e = 0.25·(0.25·f0 + f1) + f1
+    np.testing.assert_allclose(pq.e, [[0.0625, 1.25, 0, 0]])
+    np.testing.assert_allclose(pq.theta, [[0.5 + 0.0625, 1.25, 0, 0]])
     pq.start_episode()
     assert not pq.e.any()
+
+
+def test_shared_theta_takes_the_learners_steps_in_turn():
+    # two learners on one θ: the second one's δ sees the first one's step
+    rb = load_rulebase("perception.yaml", text=PERCEPTION)
+    config = PRLConfig(discount=0.0, learning_rate=0.5)
+    pq = PerceptionQ(rb, config, np.random.default_rng(0), n=2, shared=True)
+    chosen = np.array([[1.0, 0.0, 0.0, 0.0], [0.5, 0.5, 0.0, 0.0]])
+    delta = pq.update(chosen, [1.0, 1.0], np.zeros((2, 3, 4)), np.array([True, True]))
+    # first: δ = 1, θ = (0.5, 0, 0, 0); second: δ = 1 - 0.25 = 0.75, θ += 0.375 (0.5, 0.5)
+    np.testing.assert_allclose(delta, [1.0, 0.75])
+    np.testing.assert_allclose(pq.theta, [[0.6875, 0.1875, 0.0, 0.0]])
+    own = PerceptionQ(rb, config, np.random.default_rng(0), n=2)
+    own.update(chosen, [1.0, 1.0], np.zeros((2, 3, 4)), np.array([True, True]))
+    np.testing.assert_allclose(own.theta, [[0.5, 0.0, 0.0, 0.0], [0.25, 0.25, 0.0, 0.0]])
+    assert len(own.rulebases()) == 2 and len(pq.rulebases()) == 1
 
 
 @pytest.mark.parametrize("lam", [0.0, 0.9])
 def test_learns_to_prefer_high_demand_and_low_crowding(lam):
     # a one-step choice among 8 candidates with reward demand - crowd: exactly representable
     # (θ = [0, -1, 1, 0] on the bilinear features), so TD recovers it and the greedy choice is right
-    pq = make(gamma=0.9, learning_rate=0.2, trace_decay=lam, epsilon=0.3)
+    pq = make(discount=0.9, learning_rate=0.2, trace_decay=lam, epsilon=0.3)
     rng = np.random.default_rng(2)
+    stop = np.array([True])
     for _ in range(3000):
-        X = rng.random((8, 2))
+        X = rng.random((1, 8, 2))
         k, F = pq.choose(X)
-        pq.update(F[k], X[k, 0] - X[k, 1], None)
-    np.testing.assert_allclose(pq.theta, [0.0, -1.0, 1.0, 0.0], atol=0.05)
+        pq.update(F[:, k[0]], X[:, k[0], 0] - X[:, k[0], 1], F, stop)
+    np.testing.assert_allclose(pq.theta[0], [0.0, -1.0, 1.0, 0.0], atol=0.05)
     X = rng.random((200, 8, 2))
-    picks = [pq.choose(x, explore=False)[0] for x in X]
+    picks = [pq.choose(x[None], explore=False)[0][0] for x in X]
     best = np.argmax(X[..., 0] - X[..., 1], axis=1)
     assert np.mean(np.array(picks) == best) > 0.9
     learned = pq.rulebase()

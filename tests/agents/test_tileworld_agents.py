@@ -12,10 +12,18 @@ from fuzzyrl.train.parallel_loop import Runner
 RADIUS_UNLIMITED = None
 
 
+def team_of(agents: list[str], seed: int = 0, **cfg) -> MACFRLTeam:
+    """A team of the named agents, with the tileworld's spaces."""
+    env = tileworld_v0.parallel_env()
+    obs, act = env.observation_space("agent_0"), env.action_space("agent_0")
+    config = MACFRLConfig(**cfg)
+    return MACFRLTeam(dict.fromkeys(agents, obs), dict.fromkeys(agents, act), seed, config)
+
+
 def train_and_test(kind: str, seed: int, radius: float | None = RADIUS_UNLIMITED, **cfg):
     """The paper's protocol: 1 000 training steps, then 100 greedy test steps, same world."""
     env = tileworld_v0.parallel_env(radius=radius)
-    team = MACFRLTeam(env.possible_agents, seed=seed, config=MACFRLConfig(kind=kind, **cfg))
+    team = team_of(env.possible_agents, seed=seed, kind=kind, **cfg)
     runner = Runner(team, env, seed)
     runner.run(1000, learn=True)
     score = runner.run(100, learn=False).sum(axis=1).mean()
@@ -31,11 +39,12 @@ def observation(demand: list[float], agents: list[float]) -> dict[str, np.ndarra
 
 
 def test_one_step_is_the_fuzzy_q_learning_update_shared_in_agent_order():
-    team = MACFRLTeam(["a", "b"], seed=0, config=MACFRLConfig(gamma=0.5, learning_rate=0.5))
+    team = team_of(["a", "b"], discount=0.5, learning_rate=0.5)
     ramp = np.linspace(0.0, 1.0, 9)
     obs = {"a": observation(ramp, np.zeros(9)), "b": observation(ramp, np.ones(9))}
     nxt = {"a": observation(np.full(9, 1.0), np.zeros(9)), "b": observation(ramp, ramp)}
-    team.observe(obs, {"a": 8, "b": 1}, {"a": 1.0, "b": 2.0}, nxt, dict.fromkeys("ab", False), {})
+    ends = dict.fromkeys("ab", False)
+    team.observe(obs, {"a": 8, "b": 1}, {"a": 1.0, "b": 2.0}, nxt, ends, ends, {})
     # a first: cell 8 has demand 1 and agent potential 0, so only rule 3 (LARGE, SMALL) fires;
     # θ = 0 everywhere, so δ = 1 and θ3 = 0.5 · 1 · 1
     theta = np.array([0.0, 0.0, 0.5, 0.0])
@@ -45,23 +54,22 @@ def test_one_step_is_the_fuzzy_q_learning_update_shared_in_agent_order():
     w_b = np.array([0.0, 7 / 8, 0.0, 1 / 8])
     delta_b = 2.0 + 0.5 * 0.125 - w_b @ theta
     theta = theta + 0.5 * delta_b * w_b
-    np.testing.assert_allclose(team.policy.theta, [theta, theta], atol=1e-6)
+    np.testing.assert_allclose(team.policy.theta, [theta], atol=1e-6)  # one θ, shared
 
 
 def test_independent_learners_keep_their_own_consequents():
     env = tileworld_v0.parallel_env(radius=None)
-    team = MACFRLTeam(env.possible_agents, seed=0, config=MACFRLConfig(parameter_sharing=False))
+    team = team_of(env.possible_agents, parameter_sharing=False)
     Runner(team, env, seed=0).run(100, learn=True)
     theta = team.policy.theta
-    assert len(team.rulebases()["move"]) == 5
+    assert list(team.rulebases()) == [f"tuned_{i}" for i in range(5)]
     assert not np.allclose(theta[0], theta[1])
 
 
 def test_independent_agents_do_not_see_the_team_and_random_agents_do_not_learn():
-    team = MACFRLTeam(["a"], seed=0, config=MACFRLConfig(kind="independent"))
-    assert tuple(team.inputs) == ("demand_potential",)
-    fis = team.policy.learners[0].fis
-    fis.params[fis.param_index("q", "q2")] = 1.0  # demand LARGE is worth more than SMALL
+    team = team_of(["a"], kind="independent")
+    assert tuple(team.percept_names) == ("demand_potential",)
+    team.policy.theta[0, 1] = 1.0  # q2: demand LARGE is worth more than SMALL
     demand = np.linspace(0.0, 0.8, 9)
     crowded = team.predict({"a": observation(demand, np.linspace(1.0, 0.0, 9))})
     empty = team.predict({"a": observation(demand, np.zeros(9))})
@@ -77,7 +85,7 @@ def test_learned_consequents_prefer_high_demand_and_low_agent_potential(radius):
     q = dict(zip(("SS", "SL", "LS", "LL"), team.policy.theta[0], strict=True))
     assert q["LS"] > q["SS"] + 0.5  # demand LARGE beats SMALL, at low agent potential
     assert q["LS"] > q["LL"] + 0.5  # agent potential SMALL beats LARGE, at high demand
-    rb = team.rulebases()["move"][0]
+    rb = team.rulebases()["tuned"]
     assert [t.params[0] for t in rb.outputs[0].terms] == pytest.approx(list(q.values()))
 
 
@@ -92,7 +100,7 @@ def test_coordinating_agents_beat_random_ones():
 
 def test_runner_continues_the_episode_then_resets_with_the_next_seed():
     env = tileworld_v0.parallel_env(radius=None, max_cycles=30)
-    team = MACFRLTeam(env.possible_agents, seed=3)
+    team = team_of(env.possible_agents, seed=3)
     runner = Runner(team, env, seed=3)
     train = runner.run(20, learn=True)
     test = runner.run(10, learn=False)
