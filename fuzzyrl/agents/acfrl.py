@@ -2,10 +2,10 @@
 
 Berenji & Vengerov (FUZZ-IEEE 2000, where the convergence is proven) and "A convergent
 actor-critic-based FRL algorithm with application to power management of wireless transmitters"
-(IEEE Trans. Fuzzy Systems 11(4), 2003), as summarised in ``spec/algorithms.md`` §5 and the
-fuzzy RL tutorial (seed ``001``: a fuzzy actor, a critic, convergence by the Tsitsiklis–Konda
-actor-critic). Marks: **[paper]** what the sources give;
-**[ours]** every choice they leave open. Written in costs ``c_t = −r_t`` (the env's reward is the
+(IEEE Trans. Fuzzy Systems 11(4), 2003), as summarised in H. R. Berenji's tutorial "Fuzzy
+reinforcement learning", FUZZ-IEEE 2007 (a fuzzy actor, a critic, convergence by the
+Tsitsiklis–Konda actor-critic). Marks: **[paper]** what the sources give; **[ours]** every
+choice they leave open. Written in costs ``c_t = −r_t`` (the env's reward is the
 negative slot cost); the objective is the average cost per step ``J(θ) = lim E[Σ c_t] / T``.
 
 Actor [paper]
@@ -31,18 +31,18 @@ Critic: average-cost TD(λ) [Tsitsiklis & Van Roy, Automatica 35, 1999; Konda & 
         δ_t = c_t − ρ_t + h(x_{t+1}) − h(x_t)
         z_t = λ z_{t−1} + φ(x_t)                  (eligibility trace, z = 0 at an episode start)
         v_{t+1} = v_t + α_t δ_t z_t
-        ρ_{t+1} = ρ_t + α'_t (c_t − ρ_t),          α'_t = average_lr_scale · α_t
+        ρ_{t+1} = ρ_t + α'_t (c_t − ρ_t),          α'_t = average_learning_rate_scale · α_t
 
     ``h(x_{t+1})`` is dropped when the env *terminates* (nothing follows); a truncation (time
-    limit) bootstraps [Gymnasium's semantics]. ρ moves ``average_lr_scale`` times slower than
-    ``v`` [ours: a fast ρ follows the busy periods of the queue and only adds noise to δ; the
-    features sum to 1, so ``v`` absorbs a constant error of ρ]. Features [ours]: the critic's
-    own fuzzy partition, a product of ``critic_knots`` uniformly spaced triangular labels on each
-    rulebase input's range (a partition of unity, so every ``h`` on the knots is representable;
-    on the discrete power-control env, with 11 knots on backlog [0, 10] and on interference
-    [0.25, 8], every state is a knot: the critic is a table there).
+    limit) bootstraps [Gymnasium's semantics]. ρ moves ``average_learning_rate_scale`` times
+    slower than ``v`` [ours: a fast ρ follows the busy periods of the queue and only adds noise
+    to δ; the features sum to 1, so ``v`` absorbs a constant error of ρ]. Features [ours]: the
+    critic's own fuzzy partition, a product of ``critic_knots`` uniformly spaced triangular labels
+    on each rulebase input's range (a partition of unity, so every ``h`` on the knots is
+    representable; on the discrete power-control env, with 11 knots on backlog [0, 10] and on
+    interference [0.25, 8], every state is a knot: the critic is a table there).
 
-Actor update [paper, spec §5; sign for costs]
+Actor update [paper; sign for costs]
     ``θ_{t+1} = θ_t − β_t δ̃_t (u_t − F(x_t; θ_t)) / σ_t² · M_t⁻¹ ∇_θ F(x_t; θ_t)``: the TD error
     estimates the advantage of ``u_t`` at ``x_t``, so a costlier-than-expected action pushes
     ``F`` away from it. Two positive scalings [ours], both converging, so that asymptotically
@@ -50,7 +50,7 @@ Actor update [paper, spec §5; sign for costs]
     and the stationary points are those of J):
 
     * ``δ̃_t = δ_t / s_t``, ``s_t² ← s_t² + α'_t (δ_t² − s_t²)`` the running mean square of δ:
-      one ``actor_lr`` fits costs of any scale (the power-control costs grow tenfold from
+      one ``actor_learning_rate`` fits costs of any scale (the power-control costs grow tenfold from
       λ = 0.1 to 0.6);
     * ``M_t = diag(max(m_k, activity_floor))``, ``m ← m + α'_t (∇_θ F − m)`` the running mean
       activity of each consequent: a rarely fired rule (a long queue at λ = 0.1) learns at the
@@ -67,8 +67,8 @@ Learned policy [ours: Polyak–Ruppert averaging, Polyak & Juditsky 1992]
     policy ``a = clip(F(x; θ̄))``. Exploration and learning use θ.
 
 Step sizes [ours; the form satisfies Konda & Tsitsiklis' conditions]
-    ``α_t = α_0 / (1 + t/τ_α)^κ_α`` (critic; ρ, s² and m at ``average_lr_scale`` times it) and,
-    with ``t' = t − actor_delay``, ``β_t = β_0 / (1 + t'/τ_β)^κ_β`` (actor).
+    ``α_t = α_0 / (1 + t/τ_α)^κ_α`` (critic; ρ, s² and m at ``average_learning_rate_scale``
+    times it) and, with ``t' = t − actor_delay``, ``β_t = β_0 / (1 + t'/τ_β)^κ_β`` (actor).
 
 Convergence conditions (what the result relies on; Konda & Tsitsiklis, "On actor-critic
 algorithms", SIAM J. Control Optim. 42(4), 2003; Berenji & Vengerov 2000 for the fuzzy actor)
@@ -114,15 +114,15 @@ class ACFRLConfig(LearnerConfig):
     sigma0: float = 1.0  #: initial exploration σ_0, in action units [ours]
     sigma_min: float = 0.25  #: limit exploration σ_min > 0 [ours]
     sigma_steps: float = 20_000.0  #: τ_σ of ``σ_t = σ_min + (σ_0 − σ_min)/(1 + t/τ_σ)`` [ours]
-    critic_lr: float = 0.05  #: α_0 of the critic [ours]
-    critic_lr_steps: float = 50_000.0  #: τ_α [ours]
-    critic_lr_power: float = 0.6  #: κ_α ∈ (1/2, 1) [ours]
-    critic_lambda: float = 0.5  #: λ of the critic's TD(λ) in [0, 1) [K–T; the value: ours]
+    critic_learning_rate: float = 0.05  #: α_0 of the critic [ours]
+    critic_learning_rate_steps: float = 50_000.0  #: τ_α [ours]
+    critic_learning_rate_power: float = 0.6  #: κ_α ∈ (1/2, 1) [ours]
+    critic_trace_decay: float = 0.5  #: λ of the critic's TD(λ) in [0, 1) [K–T; the value: ours]
     critic_knots: int = 11  #: triangular labels a rulebase input in the critic's partition [ours]
-    average_lr_scale: float = 0.01  #: ρ, s² and the activities move at this × α_t [ours]
-    actor_lr: float = 1.5e-3  #: β_0, per unit of the normalised TD error δ̃ [ours]
-    actor_lr_steps: float = 50_000.0  #: τ_β [ours]
-    actor_lr_power: float = 1.0  #: κ_β ∈ (κ_α, 1] so that β_t/α_t → 0 [ours]
+    average_learning_rate_scale: float = 0.01  #: ρ, s² and the activities move at this × α_t [ours]
+    actor_learning_rate: float = 1.5e-3  #: β_0, per unit of the normalised TD error δ̃ [ours]
+    actor_learning_rate_steps: float = 50_000.0  #: τ_β [ours]
+    actor_learning_rate_power: float = 1.0  #: κ_β ∈ (κ_α, 1] so that β_t/α_t → 0 [ours]
     actor_delay: int = 10_000  #: steps of critic-only learning before the actor moves [ours]
     activity_floor: float = 0.05  #: smallest activity m_k in a consequent's step divisor [ours]
     average_weight: float = 10.0  #: c of the iterate average θ̄ (step c/n), ≥ 1 [ours]
@@ -130,23 +130,35 @@ class ACFRLConfig(LearnerConfig):
     def __post_init__(self) -> None:
         if not 0.0 < self.sigma_min <= self.sigma0:
             raise ValueError(f"need 0 < sigma_min <= sigma0, got {self.sigma_min}, {self.sigma0}")
-        if not 0.5 < self.critic_lr_power < self.actor_lr_power <= 1.0:
+        if not 0.5 < self.critic_learning_rate_power < self.actor_learning_rate_power <= 1.0:
             raise ValueError(
-                "two-timescale step sizes need 1/2 < critic_lr_power < actor_lr_power <= 1, got "
-                f"{self.critic_lr_power}, {self.actor_lr_power}"
+                "two-timescale step sizes need 1/2 < critic_learning_rate_power < "
+                f"actor_learning_rate_power <= 1, got {self.critic_learning_rate_power}, "
+                f"{self.actor_learning_rate_power}"
             )
-        if min(self.critic_lr, self.actor_lr, self.sigma_steps, self.average_lr_scale) <= 0:
+        if (
+            min(
+                self.critic_learning_rate,
+                self.actor_learning_rate,
+                self.sigma_steps,
+                self.average_learning_rate_scale,
+            )
+            <= 0
+        ):
             raise ValueError(
-                "critic_lr, actor_lr, sigma_steps and average_lr_scale must be positive"
+                "critic_learning_rate, actor_learning_rate, sigma_steps and "
+                "average_learning_rate_scale must be positive"
             )
-        if min(self.critic_lr_steps, self.actor_lr_steps) <= 0:
-            raise ValueError("critic_lr_steps and actor_lr_steps must be positive")
+        if min(self.critic_learning_rate_steps, self.actor_learning_rate_steps) <= 0:
+            raise ValueError(
+                "critic_learning_rate_steps and actor_learning_rate_steps must be positive"
+            )
         if self.average_weight < 1.0:
             raise ValueError(f"average_weight must be at least 1, got {self.average_weight}")
         if not 0.0 < self.activity_floor <= 1.0:
             raise ValueError(f"activity_floor must be in (0, 1], got {self.activity_floor}")
-        if not 0.0 <= self.critic_lambda < 1.0:
-            raise ValueError(f"critic_lambda must be in [0, 1), got {self.critic_lambda}")
+        if not 0.0 <= self.critic_trace_decay < 1.0:
+            raise ValueError(f"critic_trace_decay must be in [0, 1), got {self.critic_trace_decay}")
         if self.critic_knots < 2:
             raise ValueError(f"critic_knots must be at least 2, got {self.critic_knots}")
 
@@ -293,11 +305,17 @@ class ACFRL(RulebaseLearner):
         """``(α_t, β_t)``: the critic's (and ρ's) and the actor's step sizes at step ``t``."""
         cfg = self.config
         t = self.num_timesteps if t is None else t
-        alpha = cfg.critic_lr / (1.0 + t / cfg.critic_lr_steps) ** cfg.critic_lr_power
+        alpha = (
+            cfg.critic_learning_rate
+            / (1.0 + t / cfg.critic_learning_rate_steps) ** cfg.critic_learning_rate_power
+        )
         if t < cfg.actor_delay:
             return alpha, 0.0
         s = t - cfg.actor_delay
-        beta = cfg.actor_lr / (1.0 + s / cfg.actor_lr_steps) ** cfg.actor_lr_power
+        beta = (
+            cfg.actor_learning_rate
+            / (1.0 + s / cfg.actor_learning_rate_steps) ** cfg.actor_learning_rate_power
+        )
         return alpha, beta
 
     def _action(self, u: float) -> Array:
@@ -342,12 +360,12 @@ class ACFRL(RulebaseLearner):
         cost = -float(reward)
         h_next = 0.0 if terminated else self._value(self._state(self.inputs(next_obs)))
         delta = cost - self.average_cost + h_next - self._value(state)
-        slow = self.config.average_lr_scale * alpha
+        slow = self.config.average_learning_rate_scale * alpha
         self.average_cost += slow * (cost - self.average_cost)
         self.td_scale += slow * (delta * delta - self.td_scale)
         self.activity += slow * (state.dF - self.activity)
         trace = self.critic_trace
-        trace *= self.config.critic_lambda
+        trace *= self.config.critic_trace_decay
         for c, v in zip(state.cells, state.values, strict=True):
             trace[c] += v
         self.critic_weights += (alpha * delta) * trace
@@ -387,7 +405,7 @@ class ACFRL(RulebaseLearner):
         return {
             "average_cost": self.average_cost,
             "sigma": self.sigma(),
-            "critic_lr": self.step_sizes()[0],
+            "critic_learning_rate": self.step_sizes()[0],
         }
 
     # -- persistence ------------------------------------------------------------------------------

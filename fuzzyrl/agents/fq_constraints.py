@@ -1,8 +1,8 @@
 """Berenji's FQ-learning: Q-learning whose goals and constraints are fuzzy.
 
 Source: H. R. Berenji, "Fuzzy Q-learning: a new approach for fuzzy dynamic programming", Proc.
-FUZZ-IEEE 1994 (after Bellman & Zadeh's fuzzy dynamic programming, 1970); the fuzzy RL tutorial
-(seed ``001``); ``spec/algorithms.md`` §4a.
+FUZZ-IEEE 1994 (after Bellman & Zadeh's fuzzy dynamic programming, 1970); H. R. Berenji's
+tutorial "Fuzzy reinforcement learning", FUZZ-IEEE 2007.
 
 The value of doing ``a`` in ``x`` is the *confluence* (∧ = min) of the reinforcement with the
 fuzzy constraint ``μ_C(x, a)`` on performing ``a`` in ``x``::
@@ -56,7 +56,7 @@ def info_constraint(obs: Any, info: dict[str, Any]) -> Array:
 class FQConstraintsConfig(ExplorationConfig, TableConfig):
     """Hyper-parameters of FQ-learning (Berenji 1994 gives none for this task: all ours)."""
 
-    #: discount factor γ.
+    #: discount γ.
     discount: float = 0.9
     #: learning rate β.
     learning_rate: float = 0.5

@@ -51,13 +51,13 @@ import numpy as np
 from gymnasium import spaces
 
 from fuzzyrl.agents.base import LearnerConfig, RulebaseLearner
-from fuzzyrl.agents.exploration import UniformStream, boltzmann, epsilon_greedy
+from fuzzyrl.agents.exploration import UniformStream
 from fuzzyrl.fuzzy.model import RuleBase
 
 Array = np.ndarray
 M = TypeVar("M", bound=RulebaseLearner)
 
-__all__ = ["MemberDraws", "MemberStreams", "Population", "Transition", "select"]
+__all__ = ["MemberDraws", "MemberStreams", "Population", "Transition"]
 
 
 @dataclass(frozen=True)
@@ -173,24 +173,6 @@ class MemberStreams:
         """Give the streams of the members ``rows`` (all by default) their blocks and positions."""
         for i in range(len(self.streams)) if rows is None else rows:
             self.streams[i].buffer, self.streams[i].pos = self.U[i].copy(), int(self.pos[i])
-
-
-def select(
-    kind: str,
-    levels: Array,
-    q: Array,
-    counts: Array | Sequence[int],
-    rngs: Sequence[np.random.Generator],
-) -> Array:
-    """ε-greedy or Boltzmann choices for rows ``q[N, A]`` of members with their own ε (or T).
-
-    ``counts[i]`` consecutive rows belong to member ``i``, whose exploration level is
-    ``levels[i]`` and whose generator is ``rngs[i]``; each member draws what
-    :meth:`~fuzzyrl.agents.exploration.Explorer.select` would draw on its rows alone.
-    """
-    rows_levels = np.repeat(levels, counts)
-    draw = epsilon_greedy if kind == "epsilon_greedy" else boltzmann
-    return draw(q, rows_levels, MemberDraws(rngs, counts))
 
 
 class Population(ABC, Generic[M]):

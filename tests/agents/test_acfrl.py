@@ -68,9 +68,12 @@ def test_grid_features_are_a_partition_reproducing_linear_functions():
 @pytest.mark.parametrize(
     "kwargs",
     [
-        {"critic_lr_power": 0.9, "actor_lr_power": 0.8},  # actor not slower than critic
-        {"critic_lr_power": 0.5},  # Σ α² = ∞
-        {"actor_lr_power": 1.1},  # Σ β < ∞
+        {
+            "critic_learning_rate_power": 0.9,
+            "actor_learning_rate_power": 0.8,
+        },  # actor not slower than critic
+        {"critic_learning_rate_power": 0.5},  # Σ α² = ∞
+        {"actor_learning_rate_power": 1.1},  # Σ β < ∞
         {"sigma_min": 0.0},
     ],
 )
@@ -147,11 +150,11 @@ def test_critic_differential_value_converges():
         sigma0=0.5,
         sigma_min=0.5,
         actor_delay=10**9,
-        critic_lr=0.2,
-        critic_lr_steps=1_000.0,
-        critic_lr_power=0.9,
-        critic_lambda=0.8,
-        average_lr_scale=0.05,
+        critic_learning_rate=0.2,
+        critic_learning_rate_steps=1_000.0,
+        critic_learning_rate_power=0.9,
+        critic_trace_decay=0.8,
+        average_learning_rate_scale=0.05,
     )
     rb = load_rulebase(rulebase_path("power_control_actor"))
     agent = ACFRL(rb, env.observation_space, env.action_space, seed=0, config=config)
@@ -179,7 +182,7 @@ def test_acfrl_beats_the_best_constant_power():
     env = PowerControlEnv(arrival_rate=0.5)
     model = env.model()
     _, constant = best_constant_power(model)
-    config = ACFRLConfig(actor_delay=5_000, actor_lr=3e-3, sigma_steps=10_000.0)
+    config = ACFRLConfig(actor_delay=5_000, actor_learning_rate=3e-3, sigma_steps=10_000.0)
     start, learned = None, []
     for seed in range(3):
         agent = ACFRL(
