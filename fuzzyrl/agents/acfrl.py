@@ -136,23 +136,17 @@ class ACFRLConfig(LearnerConfig):
                 f"actor_learning_rate_power <= 1, got {self.critic_learning_rate_power}, "
                 f"{self.actor_learning_rate_power}"
             )
-        if (
-            min(
-                self.critic_learning_rate,
-                self.actor_learning_rate,
-                self.sigma_steps,
-                self.average_learning_rate_scale,
-            )
-            <= 0
-        ):
-            raise ValueError(
-                "critic_learning_rate, actor_learning_rate, sigma_steps and "
-                "average_learning_rate_scale must be positive"
-            )
-        if min(self.critic_learning_rate_steps, self.actor_learning_rate_steps) <= 0:
-            raise ValueError(
-                "critic_learning_rate_steps and actor_learning_rate_steps must be positive"
-            )
+        positive = [
+            "critic_learning_rate",
+            "critic_learning_rate_steps",
+            "actor_learning_rate",
+            "actor_learning_rate_steps",
+            "sigma_steps",
+            "average_learning_rate_scale",
+        ]
+        bad = [name for name in positive if getattr(self, name) <= 0]
+        if bad:
+            raise ValueError(f"{', '.join(bad)} must be positive")
         if self.average_weight < 1.0:
             raise ValueError(f"average_weight must be at least 1, got {self.average_weight}")
         if not 0.0 < self.activity_floor <= 1.0:

@@ -210,7 +210,7 @@ class FQLBatch:
         owner = flat // w.shape[1]
         return flat, owner, w.ravel()[flat], np.bincount(owner, minlength=len(w))
 
-    def _choose(self, levels: Array | None) -> tuple[Array, Array, Array, Array, Array]:
+    def _choose(self, levels: Array | None) -> tuple[Array, Array, Array, Array, Array, Array]:
         """The firing rules (as :meth:`_firing`) and their candidates: explored at the rows'
         ε (or T) ``levels``, greedy where ``levels`` is None; and ``q[k, n]`` of the choices."""
         flat, owner, phi, counts = self._firing()
@@ -243,18 +243,14 @@ class FQLBatch:
         self.X[rows], self.w[rows] = X, w
         self.e[:, rows] = 0.0
 
-    def act(self, X: Array, levels: Array) -> Array:
-        """Every row's action (exploring at its ε or T, ``levels[B]``) in its state ``X[B]``."""
+    def act(self, X: Array, levels: Array | None, learn: bool = True) -> Array:
+        """Every row's action in its state ``X[B]``, exploring at its ε or T ``levels[B]``
+        (greedy where None); ``learn``: the step :meth:`observe` learns from."""
         self._states(X)
         flat, owner, phi, counts, k, q_k = self._choose(levels)
-        q_sa = np.bincount(owner, weights=phi * q_k, minlength=len(counts))
-        self._step = (flat, owner, phi, k, q_sa, counts > 0)
-        return self._actions(owner, phi, counts, k)
-
-    def predict(self, X: Array, levels: Array | None) -> Array:
-        """Every row's action without learning: greedy where ``levels`` is None."""
-        self._states(X)
-        flat, owner, phi, counts, k, _ = self._choose(levels)
+        if learn:
+            q_sa = np.bincount(owner, weights=phi * q_k, minlength=len(counts))
+            self._step = (flat, owner, phi, k, q_sa, counts > 0)
         return self._actions(owner, phi, counts, k)
 
     def observe(self, rewards: Array, X_next: Array, terminated: Array) -> None:
@@ -384,7 +380,7 @@ class FQL(RulebaseLearner):
 
     def predict(self, obs: Any, deterministic: bool = True) -> Any:
         levels = None if deterministic else np.array([self.explorer.level])
-        return self._action(self.tables.predict(self._states(obs), levels))
+        return self._action(self.tables.act(self._states(obs), levels, learn=False))
 
     # -- results and persistence -----------------------------------------------------------------
     def greedy_choices(self) -> Array:
