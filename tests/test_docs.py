@@ -52,16 +52,8 @@ EXPECTED_MISSING = frozenset(
     {
         "examples/garic_cartpole.yaml: spec/algorithms.md",
         "examples/garic_cartpole.yaml: spec/experiments.md",
-        "fuzzyrl/agents/acfrl.py: spec/algorithms.md",
-        "fuzzyrl/agents/coevolutionary_prl.py: spec/algorithms.md",
-        "fuzzyrl/agents/coevolutionary_prl.py: spec/experiments.md",
-        "fuzzyrl/agents/fq_constraints.py: spec/algorithms.md",
-        "fuzzyrl/agents/fql.py: spec/algorithms.md",
         "fuzzyrl/agents/garic.py: spec/algorithms.md",
         "fuzzyrl/agents/garic_q.py: spec/algorithms.md",
-        "fuzzyrl/agents/prl.py: spec/algorithms.md",
-        "fuzzyrl/agents/tileworld_agents.py: spec/algorithms.md",
-        "fuzzyrl/agents/tileworld_agents.py: spec/experiments.md",
     }
 )
 
