@@ -9,8 +9,7 @@ import pytest
 
 from envs import sensor_allocation_v0, tileworld_v0
 from fuzzyrl import load_rulebase, rulebase_path
-from fuzzyrl.agents import agent_class
-from fuzzyrl.agents.base import Learner
+from fuzzyrl.agents import agent_class, load_learner
 from fuzzyrl.agents.coevolutionary_prl import CoevolutionaryPRLConfig
 from fuzzyrl.agents.tileworld_agents import MACFRLConfig
 
@@ -71,7 +70,7 @@ def test_a_loaded_team_continues_exactly(tmp_path, name, sharing):
     env = make_env(**kwargs)
     first = cls.build(*spaces_of(env), seed=3, config=config)
     part1, observations = play(first, env, 60)  # an episode ended, the second half-way
-    resumed = Learner.load(first.save(tmp_path / "team.zip"))
+    resumed = load_learner(first.save(tmp_path / "team.zip"))
     assert type(resumed) is cls and resumed.config == config
     assert resumed.observation_space == whole.observation_space
     assert resumed.action_space == whole.action_space
