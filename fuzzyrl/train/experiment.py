@@ -638,9 +638,10 @@ def run_all(
 
 
 def summary_line(exp: Experiment, results: list[SeedResult], folder: Path) -> str:
-    """One line: trials to success per seed (or the last episode's return), and the folder."""
-    if results and results[0].horizon is not None:
-        tts = [r.trials_to_success for r in results]
+    """One line and the folder: trials to success per seed where an episode survived to the
+    env's time limit (the cart-pole's success), else the last episode's return per seed."""
+    tts = [r.trials_to_success for r in results]
+    if results and results[0].horizon is not None and any(t is not None for t in tts):
         done = sum(t is not None for t in tts)
         shown = ", ".join("-" if t is None else str(t) for t in tts)
         what = (
