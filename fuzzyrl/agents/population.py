@@ -44,8 +44,7 @@ from __future__ import annotations
 import operator
 from abc import ABC, abstractmethod
 from collections.abc import Sequence
-from dataclasses import dataclass
-from typing import Any, ClassVar, Generic, TypeVar
+from typing import Any, ClassVar, Generic, NamedTuple, TypeVar
 
 import numpy as np
 from gymnasium import spaces
@@ -60,8 +59,7 @@ M = TypeVar("M", bound=RulebaseLearner)
 __all__ = ["MemberDraws", "MemberStreams", "Population", "Transition"]
 
 
-@dataclass(frozen=True)
-class Transition:
+class Transition(NamedTuple):
     """One step of every member: states ``X[B, n_inputs]``, rewards, next states, and where the
     episode terminated, where that was a failure and where it was truncated (``[B]`` bool)."""
 

@@ -53,6 +53,8 @@ Every file is written atomically (:mod:`fuzzyrl.io.atomic`).
 from __future__ import annotations
 
 import dataclasses
+import importlib
+import importlib.util
 import json
 import os
 import time
@@ -66,6 +68,7 @@ from ruamel.yaml.comments import CommentedMap
 from fuzzyrl.errors import Location, Problem, RulebaseError, did_you_mean
 from fuzzyrl.fuzzy.model import RuleBase
 from fuzzyrl.io.yaml_io import DocumentReader, dump_rulebase, read_document, type_name
+from fuzzyrl.train.loop import Loop, learn
 
 #: the keys an experiment file may have.
 EXPERIMENT_KEYS = (
@@ -119,11 +122,7 @@ class Experiment:
 
     def make_env(self) -> Any:
         """A fresh env of the experiment (the fuzzyrl ids are registered on first use)."""
-        import gymnasium as gym
-
-        import envs  # noqa: F401 - registers the fuzzyrl/* ids
-
-        return gym.make(self.env, **self.env_kwargs)
+        return make_env(self.env, self.env_kwargs)
 
     def load_rulebase(self) -> RuleBase:
         """The rulebase file, with the experiment's operator overrides."""
@@ -135,6 +134,42 @@ class Experiment:
         if self.operators:
             rb = rb.replace(operators=dataclasses.replace(rb.operators, **self.operators))
         return rb
+
+
+def is_parallel_env(name: str) -> bool:
+    """Whether ``name`` is an importable module with a PettingZoo ``parallel_env`` factory."""
+    if not name or "/" in name:
+        return False
+    try:
+        if importlib.util.find_spec(name) is None:
+            return False
+    except (ImportError, ValueError):
+        return False
+    return hasattr(importlib.import_module(name), "parallel_env")
+
+
+def make_env(name: str, kwargs: Mapping[str, Any]) -> Any:
+    """The env ``name`` names: a Gymnasium id (the fuzzyrl/* ids are registered on first use),
+    or a module with a PettingZoo ``parallel_env(**kwargs)`` factory (``envs.tileworld_v0``)."""
+    if is_parallel_env(name):
+        return importlib.import_module(name).parallel_env(**kwargs)
+    import gymnasium as gym
+
+    import envs  # noqa: F401 - registers the fuzzyrl/* ids
+
+    return gym.make(name, **kwargs)
+
+
+def agent_spaces(env: Any) -> tuple[Any, Any]:
+    """The observation and action spaces a learner of ``env`` is built with: the env's own, or,
+    for a PettingZoo env, dicts of them keyed by agent name."""
+    if hasattr(env, "possible_agents"):
+        agents = env.possible_agents
+        return (
+            {a: env.observation_space(a) for a in agents},
+            {a: env.action_space(a) for a in agents},
+        )
+    return env.observation_space, env.action_space
 
 
 class _Checker:
@@ -239,12 +274,24 @@ def _read_agent(chk: _Checker, doc: Any, exp: Experiment) -> None:
         import gymnasium as gym
 
         import envs  # noqa: F401 - registers the fuzzyrl/* ids
-        from fuzzyrl.train.parallel_loop import is_parallel_env
 
         if doc["env"] not in gym.registry and not is_parallel_env(doc["env"]):
             chk.fail(
                 ("env",), f"unknown env id '{doc['env']}'" + did_you_mean(doc["env"], gym.registry)
             )
+        elif isinstance(doc.get("agent"), str) and doc["agent"] in AGENTS:
+            multi = AGENTS[doc["agent"]].multi_agent
+            if multi != is_parallel_env(doc["env"]):
+                chk.fail(
+                    ("agent",),
+                    f"agent '{doc['agent']}' is "
+                    + (
+                        "multi-agent: it runs on a PettingZoo env (a module with parallel_env, "
+                        "e.g. envs.tileworld_v0), not on a Gymnasium id"
+                        if multi
+                        else "single-agent: it runs on a Gymnasium id, not on a PettingZoo env"
+                    ),
+                )
     if "env_kwargs" in doc and chk.keys(
         ("env_kwargs",), doc["env_kwargs"], tuple(doc["env_kwargs"] or ()), "env_kwargs"
     ):
@@ -275,7 +322,7 @@ def _read_rulebase(chk: _Checker, doc: Any, exp: Experiment, here: Path) -> None
 
     value = doc.get("rulebase")
     cls = AGENTS.get(exp.agent)
-    if cls is not None and getattr(cls, "uses_rulebase", True) and value is None:
+    if cls is not None and cls.uses_rulebase and value is None:
         chk.problems.append(
             Problem(
                 Location(exp.source, 1, 1),
@@ -285,7 +332,7 @@ def _read_rulebase(chk: _Checker, doc: Any, exp: Experiment, here: Path) -> None
         return
     if value is None:
         return
-    if cls is not None and not getattr(cls, "uses_rulebase", True):
+    if cls is not None and not cls.uses_rulebase:
         chk.fail(("rulebase",), f"agent '{exp.agent}' takes no rulebase")
         return
     if not isinstance(value, str):
@@ -438,6 +485,8 @@ class SeedResult:
     records: list[Any]
     seconds: float
     horizon: int | None
+    #: the tests continuing the world (a multi-agent ``evaluate_every`` without ``n_episodes``)
+    evaluations: list[dict[str, float]] = field(default_factory=list)
 
     @property
     def trials_to_success(self) -> int | None:
@@ -456,6 +505,18 @@ class SeedResult:
             "trials_to_success": float("nan") if tts is None else float(tts),
             "last_length": float("nan") if last is None else float(last.length),
             "last_return": float("nan") if last is None else last.ret,
+            **{
+                f"last_return_{agent}": value
+                for agent, value in ({} if last is None else last.agent_returns).items()
+            },
+            **(
+                {
+                    "train_reward_per_step": self.evaluations[-1]["train_reward_per_step"],
+                    "eval_reward_per_step": self.evaluations[-1]["eval_reward_per_step"],
+                }
+                if self.evaluations
+                else {}
+            ),
         }
 
 
@@ -486,7 +547,7 @@ def make_agent(exp: Experiment, seed: int, env: Any) -> Any:
     cls = AGENTS[exp.agent]
     config = cls.config_class.from_dict(exp.config)
     rb = seed_rulebase(exp, seed) if cls.uses_rulebase else None
-    return cls.build(env.observation_space, env.action_space, seed, config, rulebase=rb)
+    return cls.build(*agent_spaces(env), seed, config, rulebase=rb)
 
 
 def make_population(exp: Experiment, env: Any) -> Any:
@@ -516,7 +577,7 @@ def _callbacks(exp: Experiment, folder: Path) -> list[Any]:
                 every_episodes=every.get("episodes"),
             )
         )
-    if exp.evaluate_every is not None:
+    if exp.evaluate_every is not None and not _tests_continue_the_world(exp):
         every = exp.evaluate_every
         callbacks.append(
             EvalCallback(
@@ -531,35 +592,84 @@ def _callbacks(exp: Experiment, folder: Path) -> list[Any]:
     return callbacks
 
 
-def run_seed(exp: Experiment, seed: int, folder: Path, progress_bar: bool = True) -> SeedResult:
-    """Train one seed into ``folder`` (metrics.csv, agent.zip, tuned.yaml, checkpoints/)."""
-    from fuzzyrl.train.loop import learn
+def _tests_continue_the_world(exp: Experiment) -> bool:
+    """A multi-agent ``evaluate_every`` without ``n_episodes``: train for ``steps`` steps, then
+    test the greedy team for ``max_steps`` steps continuing the same world (the MAC-FRL
+    protocol), and so on."""
+    from fuzzyrl.agents import AGENTS
 
+    every = exp.evaluate_every
+    return every is not None and "n_episodes" not in every and AGENTS[exp.agent].multi_agent
+
+
+def run_seed(exp: Experiment, seed: int, folder: Path, progress_bar: bool = True) -> SeedResult:
+    """Train one seed into ``folder`` (metrics.csv, agent.zip, the tuned rulebases,
+    checkpoints/, eval.csv)."""
     folder = Path(folder)
     env = exp.make_env()
     try:
         agent = make_agent(exp, seed, env)
         start = time.perf_counter()
-        records = learn(
-            agent,
-            env,
-            total_steps=exp.total_steps,
-            total_episodes=exp.total_episodes,
-            progress_bar=progress_bar,
-            callback=_callbacks(exp, folder),
-            description=f"{exp.name} seed {seed}",
-        )
-        return _seed_result(agent, env, folder, records, time.perf_counter() - start)
+        description = f"{exp.name} seed {seed}"
+        if _tests_continue_the_world(exp):
+            records, evaluations = _train_and_test(exp, agent, env, folder, description)
+        else:
+            records = learn(
+                agent,
+                env,
+                total_steps=exp.total_steps,
+                total_episodes=exp.total_episodes,
+                progress_bar=progress_bar,
+                callback=_callbacks(exp, folder),
+                description=description,
+            )
+            evaluations = []
+        seconds = time.perf_counter() - start
+        return _seed_result(agent, env, folder, records, seconds, evaluations)
     finally:
         env.close()
+
+
+def _train_and_test(
+    exp: Experiment, agent: Any, env: Any, folder: Path, description: str
+) -> tuple[list[Any], list[dict[str, float]]]:
+    """The MAC-FRL protocol (:func:`_tests_continue_the_world`); the records and one row an
+    evaluation: the team's (and every agent's) reward per step of training and of testing."""
+    from fuzzyrl.train.callbacks import write_csv
+
+    if exp.total_steps is None:
+        raise ValueError(f"{exp.source}: testing in the same world needs 'total_steps'")
+    assert exp.evaluate_every is not None
+    period = exp.evaluate_every["steps"] if "steps" in exp.evaluate_every else exp.total_steps
+    test_steps = exp.evaluate_every.get("max_steps", 1)
+    loop = Loop(agent, env)
+    callbacks = _callbacks(exp, folder)
+    records: list[Any] = []
+    rows: list[dict[str, float]] = []
+    trained = 0
+    while trained < exp.total_steps:
+        steps = min(period, exp.total_steps - trained)
+        records += loop.run(total_steps=steps, callback=callbacks, end_episodes=False)
+        trained += steps
+        row = {"train_steps": float(trained), **_per_step(loop, steps, "train")}
+        loop.run(total_steps=test_steps, learn=False, end_episodes=False)
+        rows.append({**row, **_per_step(loop, test_steps, "eval")})
+    write_csv(folder / "eval.csv", rows)
+    return records, rows
+
+
+def _per_step(loop: Loop, steps: int, what: str) -> dict[str, float]:
+    """The team's and every agent's reward per step over the loop's last run."""
+    per_agent = loop.rewards.sum(axis=0) / steps
+    out = {f"{what}_reward_per_step": float(per_agent.sum())}
+    for agent, value in zip(loop.envs.agents or (), per_agent.tolist(), strict=False):
+        out[f"{what}_reward_per_step_{agent}"] = value
+    return out
 
 
 def run_population(exp: Experiment, folder: Path, progress_bar: bool = True) -> list[SeedResult]:
     """Train the experiment's seeds as one population (``n_agents``) into ``folder/seed_<s>``,
     each seed's folder as :func:`run_seed` writes it."""
-
-    from fuzzyrl.train.loop import learn
-
     envs = [exp.make_env() for _ in exp.seeds]
     folders = [Path(folder) / f"seed_{seed}" for seed in exp.seeds]
     try:
@@ -585,15 +695,21 @@ def run_population(exp: Experiment, folder: Path, progress_bar: bool = True) -> 
 
 
 def _seed_result(
-    agent: Any, env: Any, folder: Path, records: list[Any], seconds: float
+    agent: Any,
+    env: Any,
+    folder: Path,
+    records: list[Any],
+    seconds: float,
+    evaluations: list[dict[str, float]] | None = None,
 ) -> SeedResult:
-    """Write the trained agent and its rulebase into ``folder``; the seed's result."""
+    """Write the trained agent and its rulebases into ``folder``; the seed's result."""
     from fuzzyrl.io.atomic import atomic_write
 
     agent.save(folder / "agent.zip")
     for stem, rb in agent.rulebases().items():
         atomic_write(folder / f"{stem}.yaml", dump_rulebase(rb))
-    return SeedResult(agent.seed, folder, records, seconds, episode_horizon(env))
+    horizon = None if hasattr(env, "possible_agents") else episode_horizon(env)
+    return SeedResult(agent.seed, folder, records, seconds, horizon, evaluations or [])
 
 
 def run_experiment(
@@ -629,19 +745,40 @@ def run_all(
         },
     }
     atomic_write(folder / "summary.json", json.dumps(summary, indent=1))
-    plot_learning_curve(
-        [[rec.length for rec in r.records] for r in results],
-        folder / "learning_curve.png",
-        title=exp.name,
-    )
+    if results and results[0].evaluations:
+        plot_learning_curve(
+            [[row["eval_reward_per_step"] for row in r.evaluations] for r in results],
+            folder / "learning_curve.png",
+            ylabel="team reward per step (evaluation)",
+            title=exp.name,
+            log_y=False,
+        )
+    else:
+        plot_learning_curve(
+            [[rec.length for rec in r.records] for r in results],
+            folder / "learning_curve.png",
+            title=exp.name,
+        )
     return results
 
 
 def summary_line(exp: Experiment, results: list[SeedResult], folder: Path) -> str:
-    """One line and the folder: trials to success per seed where an episode survived to the
-    env's time limit (the cart-pole's success), else the last episode's return per seed."""
+    """One line and the folder: the team reward per evaluation step of a multi-agent run; trials
+    to success per seed where success is an episode reaching the env's time limit (the
+    experiment stops there, or some seed got there: the cart-pole), else the last episode's
+    return per seed."""
     tts = [r.trials_to_success for r in results]
-    if results and results[0].horizon is not None and any(t is not None for t in tts):
+    if results and results[0].evaluations:
+        scores = [r.evaluations[-1]["eval_reward_per_step"] for r in results]
+        what = (
+            f"team reward per evaluation step, mean over {len(scores)} seeds "
+            f"{sum(scores) / len(scores):.4g} (per seed: {', '.join(f'{v:.4g}' for v in scores)})"
+        )
+    elif (
+        results
+        and results[0].horizon is not None
+        and (exp.stop is not None and exp.stop[0] == "truncated" or any(t is not None for t in tts))
+    ):
         done = sum(t is not None for t in tts)
         shown = ", ".join("-" if t is None else str(t) for t in tts)
         what = (
@@ -657,14 +794,9 @@ def summary_line(exp: Experiment, results: list[SeedResult], folder: Path) -> st
 
 def train_command(path: str, out: str | None = None, progress_bar: bool = True) -> int:
     """``fuzzyrl train``: load (bad files raise located errors), run, print the summary line."""
-    from fuzzyrl.agents import AGENTS
-    from fuzzyrl.train import parallel_loop
-
     exp = load_experiment(path)
     folder = Path(out) if out is not None else exp.out
     try:
-        if AGENTS[exp.agent].multi_agent:  # a PettingZoo team
-            return parallel_loop.train_command(exp, folder, progress_bar=progress_bar)
         results = run_all(exp, folder, progress_bar=progress_bar)
     except ValueError as err:  # the agent refuses the rulebase / spaces (e.g. an input missing)
         print(f"{exp.source}: {err}")
@@ -677,9 +809,6 @@ def evaluate_command(
     run_dir: str, episodes: int = 3, max_steps: int | None = None, deterministic: bool = True
 ) -> int:
     """``fuzzyrl evaluate``: every seed's final agent on the run's env, without learning."""
-    import gymnasium as gym
-
-    import envs  # noqa: F401 - registers the fuzzyrl/* ids
     from fuzzyrl.agents import load_learner
     from fuzzyrl.train.evaluation import evaluate_policy
 
@@ -689,7 +818,7 @@ def evaluate_command(
         print(f"{run_dir}: not a run folder (no summary.json; 'fuzzyrl train' writes one)")
         return 2
     summary = json.loads(summary_path.read_text(encoding="utf-8"))
-    env = gym.make(summary["env"], **summary.get("env_kwargs", {}))
+    env = make_env(summary["env"], summary.get("env_kwargs", {}))
     for seed in summary["seeds"]:
         agent = load_learner(folder / f"seed_{seed}" / "agent.zip")
         returns, lengths = evaluate_policy(

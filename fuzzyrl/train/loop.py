@@ -95,6 +95,19 @@ class _EnvList:
         return obs
 
     def step(self, actions: Sequence[Any]) -> tuple[list[Any], Array, Array, Array, Array, Array]:
+        if self.n == 1:  # one env: no lists to gather (a single learner's every step)
+            o, r, te, tr, info = self.envs[0].step(actions[0])
+            self.infos = [info]
+            r = float(r)
+            fail = info.get("failure", te)
+            return (
+                [o],
+                np.array([r]),
+                np.array([te]),
+                np.array([tr]),
+                np.array([fail]),
+                np.array([[r]]),
+            )
         obs, rewards, terminated, truncated, failure = [], [], [], [], []
         infos = self.infos = []
         for env, action in zip(self.envs, actions, strict=True):
@@ -445,6 +458,8 @@ class Loop:
             if finished.all():
                 return records if self.population else records[0]
             live = np.arange(B)  # the members in the batch, one a row
+            any_stepping = learn and bool(stepping.any())
+            run_rewards = np.zeros((B, n_agents))  # the rows' rewards in this run
             batch.begin()
             begun = True
             if self._open is not None:
@@ -463,26 +478,35 @@ class Loop:
                 if learn and not self.population:
                     self.learner.num_timesteps += 1  # as the learner's hooks may read it
                 ret += agent_rewards
-                self.rewards[live] += agent_rewards
+                run_rewards += agent_rewards
                 length += 1
                 X_next = batch.inputs(obs)
                 batch.observe(Transition(X, rewards, X_next, terminated, failure, truncated))
-                gone = finished[live]  # rows of finished members still computed
-                stop = np.zeros(len(live), dtype=bool)  # rows whose members finish now
-                if learn and stepping.any():
-                    for r in (stepping[live] & ~gone).nonzero()[0]:
+                stop = None  # rows whose members finish now (None: none)
+                if any_stepping:
+                    stop = np.zeros(len(live), dtype=bool)
+                    for r in (stepping[live] & ~finished[live]).nonzero()[0]:
                         i = live[r]
                         self._counters(i, t0, step)
                         stop[r] = any([cb.on_step(states[i]) is False for cb in step_cbs[i]])
+                    if not stop.any():
+                        stop = None
                 if total_steps is not None and step >= total_steps:
-                    stop[:] = True
-                done = terminated | truncated
-                if not (done.any() or stop.any()):  # no episode ends: on to the next step
+                    stop = np.ones(len(live), dtype=bool)
+                if len(live) == 1:
+                    done_any = bool(terminated[0] or truncated[0])
+                else:
+                    done_any = bool(terminated.any() or truncated.any())
+                if stop is None and not done_any:  # no episode ends: on to the next step
                     if bar is not None:
                         bar.step()
                     X = X_next
                     continue
-                if not end_episodes and not done.any():  # leave the episode open
+                done = terminated | truncated
+                if stop is None:
+                    stop = np.zeros(len(live), dtype=bool)
+                gone = finished[live]  # rows of finished members still computed
+                if not end_episodes and not done_any:  # leave the episode open
                     self._open = _Open(X_next, ret, length)
                     break
                 cut = stop & ~done & ~gone  # episodes cut by a member's budget or callback
@@ -545,7 +569,9 @@ class Loop:
                 if not keep.all() and envs.can_keep and batch.keep(keep.nonzero()[0]):
                     rows = keep.nonzero()[0]
                     envs.keep(rows)
+                    self.rewards[live] += run_rewards
                     live, ret, length = live[rows], ret[rows], length[rows]
+                    run_rewards = np.zeros_like(ret)
                     X_next = _take(X_next, rows)
                     ended = (np.cumsum(keep) - 1)[ended[keep[ended]]]  # as rows of the new batch
                     batch.batch = [self.members[i] for i in live]
@@ -556,6 +582,7 @@ class Loop:
                 X = X_next
         finally:
             if begun:
+                self.rewards[live] += run_rewards
                 batch.finish()
             for i in range(B):
                 if i in kept:

@@ -128,7 +128,8 @@ def test_train_writes_the_run_folder_and_evaluate_reads_it(tmp_path: Path, capsy
     assert main(["train", str(path), "--out", str(out)]) == 0
     captured = capsys.readouterr()
     line = captured.out.strip().splitlines()[-1]
-    assert line.startswith("tiny: trials to success per seed: ")
+    # no seed reached the time limit in 3 trials, and the experiment does not stop there
+    assert line.startswith("tiny: last episode return per seed: ")
     assert line.endswith(f"run folder {out}")
     assert "tiny seed 0" in captured.err  # the progress bar
     assert (out / "config.yaml").read_text() == GOOD
