@@ -32,7 +32,7 @@ import numpy as np
 from envs import sensor_allocation_v0
 from fuzzyrl import dump_rulebase
 from fuzzyrl.agents.coevolutionary_prl import CoevolutionaryPRLConfig, CoevolutionaryPRLTeam
-from fuzzyrl.train.parallel_loop import Runner
+from fuzzyrl.train.loop import Loop
 from fuzzyrl.train.sweep import mean_ci95
 
 LAMBDAS = (0.0, 0.5, 0.9)
@@ -65,10 +65,12 @@ def run_one(
 
     def performance() -> float:
         steps = eval_episodes * env.max_cycles
-        return float(Runner(team, env, seed, stream=1).run(steps, learn=False).sum(axis=1).mean())
+        loop = Loop(team, env)
+        loop.run(total_steps=steps, learn=False, end_episodes=False)
+        return float(loop.rewards.sum() / steps)
 
     before = performance()
-    Runner(team, env, seed).run(train_steps, learn=True)
+    Loop(team, env).run(total_steps=train_steps)
     return before, performance(), team
 
 

@@ -31,7 +31,7 @@ import numpy as np
 from envs import tileworld_v0
 from fuzzyrl import dump_rulebase
 from fuzzyrl.agents.tileworld_agents import KINDS, MACFRLConfig, MACFRLTeam
-from fuzzyrl.train.parallel_loop import Runner
+from fuzzyrl.train.loop import Loop
 from fuzzyrl.train.sweep import mean_ci95
 
 
@@ -61,11 +61,12 @@ def run_one(
         seed=seed,
         config=MACFRLConfig(kind=kind),
     )
-    runner = Runner(team, env, seed)
-    runner.run(train_steps, learn=True)
+    loop = Loop(team, env)
+    loop.run(total_steps=train_steps, end_episodes=False)
     rewards, crowd = [], []
-    for _ in range(test_steps):
-        rewards.append(runner.run(1, learn=False).sum())
+    for _ in range(test_steps):  # the same world goes on, without learning
+        loop.run(total_steps=1, learn=False, end_episodes=False)
+        rewards.append(loop.rewards.sum())
         crowd.append(crowding(env))
     return float(np.mean(rewards)), float(np.mean(crowd)), team
 

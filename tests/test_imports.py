@@ -47,12 +47,7 @@ KNOWS_ENVS = LAYERS["fuzzyrl.train"]
 #: Edges (importer, imported) that break the layers or close a circle and are being removed by
 #: the rewrite of the learner contract and the loop (issue 13). Each must still exist and still be
 #: a violation — the test fails otherwise — so delete an entry as soon as its import goes.
-KNOWN_VIOLATIONS = {
-    # the experiment runner hands PettingZoo experiments to parallel_loop, which reads the
-    # Experiment back
-    ("fuzzyrl.train.experiment", "fuzzyrl.train.parallel_loop"),
-    ("fuzzyrl.train.parallel_loop", "fuzzyrl.train.experiment"),
-}
+KNOWN_VIOLATIONS: set[tuple[str, str]] = set()
 
 
 # -- the modules and what they import -----------------------------------------------------------

@@ -645,13 +645,13 @@ def _train_and_test(
     loop = Loop(agent, env)
     callbacks = _callbacks(exp, folder)
     records: list[Any] = []
-    rows: list[dict[str, float]] = []
+    rows: list[dict[str, Any]] = []
     trained = 0
     while trained < exp.total_steps:
         steps = min(period, exp.total_steps - trained)
         records += loop.run(total_steps=steps, callback=callbacks, end_episodes=False)
         trained += steps
-        row = {"train_steps": float(trained), **_per_step(loop, steps, "train")}
+        row = {"train_steps": trained, **_per_step(loop, steps, "train")}
         loop.run(total_steps=test_steps, learn=False, end_episodes=False)
         rows.append({**row, **_per_step(loop, test_steps, "eval")})
     write_csv(folder / "eval.csv", rows)

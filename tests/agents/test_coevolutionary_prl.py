@@ -7,7 +7,7 @@ import pytest
 
 from envs import sensor_allocation_v0
 from fuzzyrl.agents.coevolutionary_prl import CoevolutionaryPRLConfig, CoevolutionaryPRLTeam
-from fuzzyrl.train.parallel_loop import Runner
+from fuzzyrl.train.loop import Loop
 
 
 def observation(x: list[list[float]], y: list[list[float]]) -> dict[str, np.ndarray]:
@@ -73,7 +73,9 @@ def test_greedy_choices_follow_the_learned_consequents():
 
 def performance(team: CoevolutionaryPRLTeam, env, seed: int, steps: int) -> float:
     """Team reward per step of the greedy policies on the evaluation worlds of ``seed``."""
-    return float(Runner(team, env, seed, stream=1).run(steps, learn=False).sum(axis=1).mean())
+    loop = Loop(team, env)
+    loop.run(total_steps=steps, learn=False, end_episodes=False)
+    return float(loop.rewards.sum() / steps)
 
 
 def test_learning_raises_team_performance():
@@ -82,6 +84,6 @@ def test_learning_raises_team_performance():
     for seed in range(2):
         team = team_of(env.possible_agents, seed=seed, trace_decay=0.9)
         before = performance(team, env, seed, 400)
-        Runner(team, env, seed).run(4000, learn=True)
+        Loop(team, env).run(total_steps=4000)
         gains.append(performance(team, env, seed, 400) / before)
     assert np.mean(gains) > 1.05, gains

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import csv
+
 import numpy as np
 import pytest
 
 from envs import tileworld_v0
 from fuzzyrl.agents.tileworld_agents import MACFRLConfig, MACFRLTeam
-from fuzzyrl.train.parallel_loop import Runner
+from fuzzyrl.train.loop import Loop
 
 RADIUS_UNLIMITED = None
 
@@ -24,10 +26,10 @@ def train_and_test(kind: str, seed: int, radius: float | None = RADIUS_UNLIMITED
     """The paper's protocol: 1 000 training steps, then 100 greedy test steps, same world."""
     env = tileworld_v0.parallel_env(radius=radius)
     team = team_of(env.possible_agents, seed=seed, kind=kind, **cfg)
-    runner = Runner(team, env, seed)
-    runner.run(1000, learn=True)
-    score = runner.run(100, learn=False).sum(axis=1).mean()
-    return float(score), team, env
+    loop = Loop(team, env)
+    loop.run(total_steps=1000, end_episodes=False)
+    loop.run(total_steps=100, learn=False, end_episodes=False)
+    return float(loop.rewards.sum() / 100), team, env
 
 
 def observation(demand: list[float], agents: list[float]) -> dict[str, np.ndarray]:
@@ -60,7 +62,7 @@ def test_one_step_is_the_fuzzy_q_learning_update_shared_in_agent_order():
 def test_independent_learners_keep_their_own_consequents():
     env = tileworld_v0.parallel_env(radius=None)
     team = team_of(env.possible_agents, parameter_sharing=False)
-    Runner(team, env, seed=0).run(100, learn=True)
+    Loop(team, env).run(total_steps=100)
     theta = team.policy.theta
     assert list(team.rulebases()) == [f"tuned_{i}" for i in range(5)]
     assert not np.allclose(theta[0], theta[1])
@@ -98,16 +100,21 @@ def test_coordinating_agents_beat_random_ones():
     assert min(gains) > 0.2, gains
 
 
-def test_runner_continues_the_episode_then_resets_with_the_next_seed():
+def test_the_loop_tests_in_the_same_world_then_resets():
     env = tileworld_v0.parallel_env(radius=None, max_cycles=30)
     team = team_of(env.possible_agents, seed=3)
-    runner = Runner(team, env, seed=3)
-    train = runner.run(20, learn=True)
-    test = runner.run(10, learn=False)
-    assert train.shape == (20, 5) and test.shape == (10, 5)
-    assert env.cycle == 30 and runner.episodes == 1 and not env.agents
-    runner.run(1, learn=False)
-    assert runner.episodes == 2 and env.cycle == 1
+    loop = Loop(team, env)
+    assert loop.run(total_steps=20, end_episodes=False) == []  # the world goes on
+    assert loop.rewards.shape == (1, 5)
+    (record,) = loop.run(total_steps=10, learn=False, end_episodes=False)
+    assert (
+        record.length == 30
+        and record.truncated
+        and set(record.agent_returns) == set(env.possible_agents)
+    )
+    assert env.cycle == 30 and not env.agents and team.num_timesteps == 20
+    loop.run(total_steps=1, learn=False, end_episodes=False)
+    assert env.cycle == 1
 
 
 def test_fuzzyrl_train_runs_a_multi_agent_experiment(tmp_path):
@@ -126,8 +133,12 @@ def test_fuzzyrl_train_runs_a_multi_agent_experiment(tmp_path):
         f"out: {tmp_path / 'run'}\n"
     )
     assert main(["train", str(experiment), "--no-progress"]) == 0
-    rows = (tmp_path / "run" / "seed_4" / "eval.csv").read_text().splitlines()
-    assert rows[0] == "train_steps,train_reward_per_step,eval_reward_per_step"
-    assert [r.split(",")[0] for r in rows[1:]] == ["25", "50"]
+    with open(tmp_path / "run" / "seed_4" / "eval.csv", newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert [r["train_steps"] for r in rows] == ["25", "50"]
+    for row in rows:  # the team's reward per step is its agents' summed
+        for what in ("train", "eval"):
+            agents = [float(row[f"{what}_reward_per_step_agent_{i}"]) for i in range(5)]
+            assert float(row[f"{what}_reward_per_step"]) == pytest.approx(sum(agents))
     tuned = (tmp_path / "run" / "seed_4" / "tuned.yaml").read_text()
     assert "q3: constant 0\n" not in tuned  # the consequents were learned and written back
