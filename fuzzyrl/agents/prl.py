@@ -150,7 +150,10 @@ class PerceptionQ:
     def values(self, features: Array, rows: slice = slice(None)) -> Array:
         """``Q = features · θ`` of the learners ``rows`` (all by default), ``features[n, ...,
         M]`` → ``[n, ...]``."""
-        return np.einsum("b...m,bm->b...", features, self.theta[self._param_row[rows]])
+        theta = self.theta[self._param_row[rows]]  # [n, M]
+        F = features.reshape(len(theta), -1, theta.shape[1])  # [n, ..., M] as [n, C, M]
+        # a matrix-vector product a learner (as one learner's F @ θ rounds)
+        return (F @ theta[:, :, None]).reshape(features.shape[:-1])
 
     def choose(self, X: Array, explore: bool = True) -> tuple[Array, Array]:
         """Every learner's chosen candidate ``[B]`` among ``X[B, C, n_inputs]`` (ε-greedy or
