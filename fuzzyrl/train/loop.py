@@ -78,6 +78,16 @@ class _EnvList:
         self.envs = list(envs)
         self.n = len(self.envs)
         self.infos: list[dict[str, Any]] = [{}] * self.n
+        #: the learner's view of the last step of a single env: reward, terminated, truncated
+        self.last: tuple[Any, bool, bool] = (0.0, False, False)
+        # a single env's step values, written in place every step (read before the next one)
+        self._one = (
+            np.zeros(1),
+            np.zeros(1, dtype=bool),
+            np.zeros(1, dtype=bool),
+            np.zeros(1, dtype=bool),
+            np.zeros((1, 1)),
+        )
 
     def env(self, i: int) -> Any:
         return self.envs[i]
@@ -95,19 +105,14 @@ class _EnvList:
         return obs
 
     def step(self, actions: Sequence[Any]) -> tuple[list[Any], Array, Array, Array, Array, Array]:
-        if self.n == 1:  # one env: no lists to gather (a single learner's every step)
+        if self.n == 1:  # a single learner's every step: no lists, no new arrays
             o, r, te, tr, info = self.envs[0].step(actions[0])
-            self.infos = [info]
-            r = float(r)
-            fail = info.get("failure", te)
-            return (
-                [o],
-                np.array([r]),
-                np.array([te]),
-                np.array([tr]),
-                np.array([fail]),
-                np.array([[r]]),
-            )
+            self.infos[0] = info
+            self.last = (r, te, tr)
+            one = self._one
+            one[0][0] = one[4][0, 0] = r
+            one[1][0], one[2][0], one[3][0] = te, tr, info.get("failure", te)
+            return [o], *one
         obs, rewards, terminated, truncated, failure = [], [], [], [], []
         infos = self.infos = []
         for env, action in zip(self.envs, actions, strict=True):
@@ -261,11 +266,7 @@ class _One:
     def observe(self, t: Transition) -> None:
         if not self.learning:
             return
-        if self.multi_agent:
-            rewards, terminations, truncations = self.envs.last
-        else:
-            rewards = t.rewards[0]
-            terminations, truncations = bool(t.terminated[0]), bool(t.truncated[0])
+        rewards, terminations, truncations = self.envs.last
         self.learner.observe(
             t.X[0],
             self._action,
@@ -322,8 +323,8 @@ class _Open:
     """The episodes in progress, carried from one :meth:`Loop.run` call to the next."""
 
     X: Any
-    ret: Array
-    length: Array
+    ret: Array  #: the episodes' returns so far, ``[rows, agents]``
+    length: Array  #: their lengths so far, ``[rows]``
 
 
 # -- the loop -----------------------------------------------------------------------------------
@@ -459,17 +460,19 @@ class Loop:
                 return records if self.population else records[0]
             live = np.arange(B)  # the members in the batch, one a row
             any_stepping = learn and bool(stepping.any())
-            run_rewards = np.zeros((B, n_agents))  # the rows' rewards in this run
+            # the rows' rewards summed over this run; an episode's return is the difference from
+            # its start (one sum a step, not two), its length the steps since it started
+            run_rewards = np.zeros((B, n_agents))
             batch.begin()
             begun = True
             if self._open is not None:
-                X, ret, length = self._open.X, self._open.ret, self._open.length
+                X, base, started = self._open.X, -self._open.ret, -self._open.length
                 self._open = None
             else:
                 X = batch.inputs(envs.reset(live, self._reset_seeds(live, learn)))
                 batch.start(live, X)
-                ret = np.zeros((B, n_agents))
-                length = np.zeros(B, dtype=np.int64)
+                base = np.zeros((B, n_agents))
+                started = np.zeros(B, dtype=np.int64)
             while True:
                 obs, rewards, terminated, truncated, failure, agent_rewards = envs.step(
                     batch.act(X)
@@ -477,9 +480,7 @@ class Loop:
                 step += 1
                 if learn and not self.population:
                     self.learner.num_timesteps += 1  # as the learner's hooks may read it
-                ret += agent_rewards
                 run_rewards += agent_rewards
-                length += 1
                 X_next = batch.inputs(obs)
                 batch.observe(Transition(X, rewards, X_next, terminated, failure, truncated))
                 stop = None  # rows whose members finish now (None: none)
@@ -494,7 +495,7 @@ class Loop:
                 if total_steps is not None and step >= total_steps:
                     stop = np.ones(len(live), dtype=bool)
                 if len(live) == 1:
-                    done_any = bool(terminated[0] or truncated[0])
+                    done_any = bool(terminated.item() or truncated.item())
                 else:
                     done_any = bool(terminated.any() or truncated.any())
                 if stop is None and not done_any:  # no episode ends: on to the next step
@@ -507,7 +508,7 @@ class Loop:
                     stop = np.zeros(len(live), dtype=bool)
                 gone = finished[live]  # rows of finished members still computed
                 if not end_episodes and not done_any:  # leave the episode open
-                    self._open = _Open(X_next, ret, length)
+                    self._open = _Open(X_next, run_rewards - base, step - started)
                     break
                 cut = stop & ~done & ~gone  # episodes cut by a member's budget or callback
                 ended = (done | cut).nonzero()[0]
@@ -524,18 +525,14 @@ class Loop:
                         EpisodeRecord(
                             episode=int(m.num_episodes if learn else e0[i] + len(records[i])),
                             steps=int(t0[i]) + (step if learn else 0),
-                            ret=float(ret[r].sum()),
-                            length=int(length[r]),
+                            ret=float((run_rewards[r] - base[r]).sum()),
+                            length=int(step - started[r]),
                             terminated=bool(terminated[r]),
                             truncated=bool(truncated[r] or cut[r]),
                             failure=bool(failure[r]),
                             budget=bool(cut[r]),
                             extra=batch.metrics(r),
-                            agent_returns=(
-                                {}
-                                if envs.agents is None
-                                else dict(zip(envs.agents, ret[r].tolist(), strict=True))
-                            ),
+                            agent_returns=_by_agent(envs.agents, run_rewards[r] - base[r]),
                         )
                     )
                     if learn:
@@ -561,17 +558,18 @@ class Loop:
                     bar.flush()
                     if len(mine):
                         bar.episodes(records, live[mine], step * len(live))
-                ret[ended] = 0.0
-                length[ended] = 0
+                base[ended] = run_rewards[ended]
+                started[ended] = step
                 if finished.all():
                     break
                 keep = ~finished[live]
                 if not keep.all() and envs.can_keep and batch.keep(keep.nonzero()[0]):
                     rows = keep.nonzero()[0]
                     envs.keep(rows)
-                    self.rewards[live] += run_rewards
-                    live, ret, length = live[rows], ret[rows], length[rows]
-                    run_rewards = np.zeros_like(ret)
+                    self.rewards[live] += run_rewards  # every row's, the dropped ones' too
+                    live, started = live[rows], started[rows]
+                    base = base[rows] - run_rewards[rows]  # the sums start again at zero
+                    run_rewards = np.zeros_like(base)
                     X_next = _take(X_next, rows)
                     ended = (np.cumsum(keep) - 1)[ended[keep[ended]]]  # as rows of the new batch
                     batch.batch = [self.members[i] for i in live]
@@ -600,6 +598,11 @@ class Loop:
     def _counters(self, i: int, t0: Array, step: int) -> None:
         """Member ``i``'s step counter after ``step`` steps of :meth:`run`."""
         self.members[i].num_timesteps = int(t0[i]) + step
+
+
+def _by_agent(agents: list[str] | None, returns: Array) -> dict[str, float]:
+    """Every agent's return, by name (none for a Gymnasium env)."""
+    return {} if agents is None else dict(zip(agents, returns.tolist(), strict=True))
 
 
 def _take(X: Any, rows: Array) -> Any:
