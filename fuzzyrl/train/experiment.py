@@ -28,8 +28,18 @@ same, seed by seed, as without ``n_agents`` (up to ~1e-12 rounding; ``seconds`` 
 is then the whole population's time, for every seed). Only agents with a population take
 it. In a sweep every trial is one seed, trained alone: ``n_agents`` changes nothing there.
 What is batched is the learner; the envs are still stepped one by one, which bounds the gain
-(``examples/fql_cartpole_population.yaml``: about half the CPU time of 64 separate seeds;
-``benchmarks/bench_population.py`` times the learners over vector envs).
+(``benchmarks/bench_population.py`` times the learners over vector envs; its results are in
+``docs/results.md``).
+
+Multi-agent experiments: an agent whose class is :attr:`~fuzzyrl.agents.base.Learner.multi_agent`
+runs on a PettingZoo env named by its module (``env: envs.tileworld_v0``, a module with a
+``parallel_env(**env_kwargs)`` factory), built with dicts of the env's spaces keyed by agent name;
+an agent and an env of different kinds are a located error. ``evaluate_every: {steps: N,
+max_steps: M}`` without ``n_episodes`` tests such a team as the MAC-FRL protocol does: after
+every ``N`` training steps, ``M`` greedy steps continuing the same world, one row of
+``seed_<s>/eval.csv`` each (the team's and every agent's reward per step of training and of
+testing; the summary line shows the last test's team reward per step). With ``n_episodes`` it
+evaluates on fresh episodes, as for a single agent.
 
 Errors are collected and raised together as one :class:`~fuzzyrl.errors.RulebaseError`, each
 ``file:line:column: message`` with the nearest valid name for a misspelt key, agent or config
@@ -42,9 +52,11 @@ Run folder (``out``)::
     learning_curve.png   episode length (or return) per episode: the median over the seeds and
                          their interquartile range, a seed that stopped early (it succeeded,
                          or spent its step budget in fewer episodes) carried at its last value
-    seed_<s>/metrics.csv one row an episode (fuzzyrl.train.loop.EpisodeRecord)
+    seed_<s>/metrics.csv one row an episode (fuzzyrl.train.records.EpisodeRecord; a column
+                         return_<agent> for every agent of a multi-agent env)
     seed_<s>/agent.zip   the agent at the end (fuzzyrl.agents.load_learner continues it)
-    seed_<s>/tuned.yaml  the learned rulebase (agents built from one)
+    seed_<s>/tuned*.yaml the learned rulebases (agents built from them: Learner.rulebases)
+    seed_<s>/eval.csv    the evaluations (evaluate_every)
     seed_<s>/checkpoints/agent_ep<N>.zip, last.zip
 
 Every file is written atomically (:mod:`fuzzyrl.io.atomic`).
