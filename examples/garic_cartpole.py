@@ -14,7 +14,7 @@ Prints the trials to success of every seed and writes, in ``--out``:
 
 Ablations (``--ablation``): ``no-antecedents`` (only the consequent labels learn), ``no-aen``
 (r̂ = r: no critic), ``min`` (the min conjunction instead of the softmin), ``no-mirror`` (ASN
-steps not tied to the mirror labels'), ``paper-rule`` (the literal rule of spec §2: sgn(∂v/∂F),
+steps not tied to the mirror labels'), ``paper-rule`` (the paper's literal rule: sgn(∂v/∂F),
 no eligibility trace, the critic on the scaled state, σ of r̂, the perturbation s = (F' − F)/σ,
 no mirror tying).
 
@@ -49,9 +49,9 @@ ABLATIONS: dict[str, dict[str, object]] = {
     "no-aen": {"config.use_aen": False},
     "min": {"operators.conjunction": "min"},
     "no-mirror": {"config.mirror_tying": False},
-    "paper-rule": {  # the spec's working rule literally: sgn(dv/dF), no traces, state critic
+    "paper-rule": {  # the paper's working rule literally: sgn(dv/dF), no traces, state critic
         "config.dv_dF": "sign",
-        "config.trace": 0.0,
+        "config.trace_decay": 0.0,
         "config.aen_inputs": "state",
         "config.sam_sigma": "r_hat",
         "config.asn_perturbation": "s",

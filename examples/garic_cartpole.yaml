@@ -1,5 +1,5 @@
 # GARIC learns to balance the cart-pole from a detuned copy of the tutorial's 13-rule base
-# (Berenji & Khedkar 1992; spec/algorithms.md §2, spec/experiments.md).
+# (Berenji & Khedkar 1992).
 #
 #   fuzzyrl train examples/garic_cartpole.yaml            # writes runs/garic_cartpole/
 #   python examples/garic_cartpole.py --seeds 10 --out runs/garic_cartpole_10
@@ -18,20 +18,19 @@ config:                                         # GARICConfig; every value ours 
   observation: [x, x_dot, theta, theta_dot]     # the env's observation order
   aen_inputs: memberships   # the critic sees the ASN's label memberships (the paper: the state)
   dv_dF: none               # r̂ s estimates dv/dF (the paper also multiplies by sgn of a ratio)
-  trace: 0.9                # eligibility trace of the ASN update, Barto et al.'s delta (the
-                            #   paper: none); 0.5 gave the failing step half the failure's credit
+  trace_decay: 0.9          # eligibility trace of the ASN update, Barto et al.'s delta (the
+                            #   paper: none): the failing step gets 1 - 0.9 of the failure's r̂
   asn_perturbation: force   # the update correlates r̂ with F' - F in units of 3.5 N (the paper: s)
   sam_sigma: value          # SAM sigma = 3.5 N x clip(-v, 0, 1) (the paper: exp(-r̂))
   sigma_scale: 3.5
-  eta: 1.2                  # consequent rate, in range-normalised units (with the 0.9 trace;
-                            #   0.8: 7/10 seeds, 1.6: 3/10)
-  eta_antecedent: 0.01      # antecedent rate, in range-normalised units
-  gamma: 0.98
-  beta: 0.1
-  beta_h: 0.06
+  learning_rate: 1.2        # consequent rate, in range-normalised units
+  antecedent_learning_rate: 0.01   # antecedent rate, in range-normalised units
+  discount: 0.98
+  critic_learning_rate: 0.1
+  critic_hidden_learning_rate: 0.06
   mirror_tying: true        # each ASN step symmetrised with its mirror label's (NE1<->PO1, PL<->NL,
                             #   ZE<->ZE...), so learning cannot bias the force at upright (the
-                            #   lean-and-run trap): 10/10 seeds 0-9 and 10-19 (without: 8, 6/10)
+                            #   lean-and-run trap)
 seeds: 3
 max_trials: 50
 stop: {key: truncated, threshold: 1}            # a trial that reached the horizon

@@ -11,7 +11,7 @@
 experiment: garic_cartpole.yaml       # relative to this file
 search: grid
 parameters:
-  config.eta: [0.5, 1.0, 2.0]
+  config.learning_rate: [0.5, 1.0, 2.0]
   config.sigma_scale: [0.5, 1.0]
 n_seeds: 5                            # seeds 0..4 (without it: the experiment's seeds)
 out: runs/sweep_garic_cartpole        # relative to the working directory

@@ -7,10 +7,10 @@ search: random
 samples: 12
 search_seed: 0
 parameters:
-  config.eta: {log_uniform: [0.1, 10.0]}
-  config.beta: {uniform: [0.05, 0.5]}
+  config.learning_rate: {log_uniform: [0.1, 10.0]}
+  config.critic_learning_rate: {uniform: [0.05, 0.5]}
   config.sigma_scale: {log_uniform: [0.25, 4.0]}
-  config.gamma: [0.9, 0.95, 0.99]     # a list in a random search: a choice
+  config.discount: [0.9, 0.95, 0.99]  # a list in a random search: a choice
   config.hidden: {choice: [3, 5, 8]}
 seeds: [0, 1, 2]
 out: runs/sweep_garic_random

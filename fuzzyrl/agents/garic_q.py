@@ -2,9 +2,8 @@
 
 Sources: Berenji (1996), "Fuzzy Q-learning for generalization of reinforcement learning",
 FUZZ-IEEE; Berenji & Saraf (1998), "Competition and collaboration among fuzzy reinforcement
-learning agents", FUZZ-IEEE; the fuzzy RL tutorial (seed ``001``, the GARIC-Q slides);
-``spec/algorithms.md`` §3. Marks: **[paper]** what the sources give; **[ours]** every choice they
-leave open.
+learning agents", FUZZ-IEEE; the fuzzy RL tutorial's GARIC-Q slides. Marks: **[paper]** what
+the sources give; **[ours]** every choice they leave open.
 
 The society
     K agents, each a :class:`~fuzzyrl.agents.garic.GARIC` (ASN + AEN + SAM) with its own
@@ -32,8 +31,8 @@ Learning [paper]
     ``Δfq_i = λ ρ_i ΔFQ``, ``ρ_i = α_i / Σ_i α_i`` (the winner's strengths at x). r = −1 on failure,
     0 in the viable zone. ``V(y) = 0`` when the env terminates (a failure: nothing is
     bootstrapped from the terminal state); on a truncation (the success horizon) V(y) is
-    bootstrapped (Gymnasium's meaning of a time limit) [ours]. β, γ, λ are ``q_beta``,
-    ``q_gamma``, ``q_lambda`` [values: ours]. The fq values use the α computed before the
+    bootstrapped (Gymnasium's meaning of a time limit) [ours]. β, γ, λ are ``q_learning_rate``,
+    ``q_discount``, ``q_rule_scale`` [values: ours]. The fq values use the α computed before the
     step's ASN update (x) and after it (y) [ours]; α(y) is reused as α of the next decision.
 
 Restarts [paper]
@@ -56,20 +55,24 @@ reading below: ours]
     winner's GARIC step (a state-value critic cannot be updated from actions that were not
     applied: the next state exists only for F'). The hypothetical experience of member k ≠
     winner is "my recommendation F_k was perturbed into the applied F'": its ASN takes GARIC's
-    step ``Δp_k = η r̂ s_k sgn(∂v/∂F) ∂F_k/∂p_k`` with the shared r̂ of the transition, its own
-    perturbation ``s_k = (F' − F_k)/σ`` (σ the winner's SAM σ of the step; |s_k| clipped at
-    ``hypothetical_clip`` [ours: F' may be far from F_k, and an unclipped s_k would take steps
-    many times GARIC's]; with GARIC's ``asn_perturbation="force"`` it is then scaled by
-    σ / ``sigma_scale``, as GARIC's own s is) and the sign of ∂v/∂F from the society's last two
-    steps (shared v and applied F'; 0 on a trial's first step) [ours]; none when σ = 0 (GARIC's
-    SAM σ of the AEN value can vanish) [ours]. The winner's own step is GARIC's, as in GARIC-Q.
+    update (:meth:`GARICRows.learn_asn <fuzzyrl.agents.garic.GARICRows.learn_asn>`, with every
+    option of the config: the perturbation rule, the sign of ∂v/∂F, the trace, mirror tying)
+    with the shared r̂ of the transition, its own perturbation ``s_k = (F' − F_k)/σ`` (σ the
+    winner's SAM σ of the step; |s_k| clipped at ``hypothetical_clip`` [ours: F' may be far from
+    F_k, and an unclipped s_k would take steps many times GARIC's]; 0 when σ = 0, GARIC's SAM σ
+    of the AEN value can vanish [ours]), ∂F_k/∂p_k at x, and the shared v and applied F' as
+    the step's v[t,t] and F'(t): the sign of ∂v/∂F comes from the last two steps the member
+    learnt from since its trial memory was last reset (a trial's start or its own takeover).
+    The winner's own step is GARIC's, as in GARIC-Q.
 
 Coupling to GARIC
-    GARIC-Q drives its members through the agent hooks only (``on_episode_start`` at a takeover,
+    GARIC-Q drives its members through the agent hooks (``on_episode_start`` at a takeover,
     ``act``, ``observe``, ``on_episode_end``, ``predict``) and persists them through their
-    ``_arrays`` / ``_set_arrays``. MULTI-GARIC-Q also reads the winner's step record (``_t``:
-    v, F', σ) and ``_r_hat``, and takes the hypothetical ASN steps with ``_asn`` and
-    ``_update_asn``; the members' own hyper-parameters are GARIC's defaults.
+    ``_arrays`` / ``_set_arrays``. MULTI-GARIC-Q also uses the public step of a member's
+    :attr:`GARIC.rows <fuzzyrl.agents.garic.GARIC.rows>`: the winner's last
+    :class:`~fuzzyrl.agents.garic.GARICStep` and r̂, the others' ``recommend`` and
+    ``learn_asn``, and shares the AEN by :meth:`GARIC.share_critic
+    <fuzzyrl.agents.garic.GARIC.share_critic>`.
 
 Speed
     Agents whose rulebases differ only in label parameters (K perturbations of one base) form a
@@ -112,9 +115,9 @@ class GARICQConfig(GARICConfig):
     temperature: float = 0.1  #: Boltzmann temperature T_0 at step 0
     temperature_decay: float = 0.9998  #: T_t = max(T_min, T_0 · decay^t), t the agent's steps
     temperature_min: float = 0.002  #: T_min
-    q_beta: float = 0.5  #: β of ΔFQ = β (r + γ V(y) − V(x))
-    q_gamma: float = 0.99  #: γ of the fq values
-    q_lambda: float = 1.0  #: λ of Δfq_i = λ ρ_i ΔFQ
+    q_learning_rate: float = 0.5  #: β of ΔFQ = β (r + γ V(y) − V(x))
+    q_discount: float = 0.99  #: γ of the fq values
+    q_rule_scale: float = 1.0  #: λ of Δfq_i = λ ρ_i ΔFQ (a rule's share of ΔFQ, times ρ_i)
     fq_init: float = 0.0  #: initial fq of every rule (0: optimistic, r ≤ 0)
     #: MULTI-GARIC-Q: |s_k| of a hypothetical perturbation is clipped here (SAM s ~ N(0, 1))
     hypothetical_clip: float = 3.0
@@ -316,8 +319,8 @@ class GARICQ(RulebaseLearner):
             v_y = float(self.values(alpha_y).max())
         s = alpha_x.sum()
         if s > 0.0:
-            delta = cfg.q_beta * (r + cfg.q_gamma * v_y - v_x)
-            self.fq(k)[:] += (cfg.q_lambda * delta / s) * alpha_x
+            delta = cfg.q_learning_rate * (r + cfg.q_discount * v_y - v_x)
+            self.fq(k)[:] += (cfg.q_rule_scale * delta / s) * alpha_x
         self._alpha = None if truncated else alpha_y
 
     def on_episode_end(self, terminated: bool, truncated: bool, info: dict[str, Any]) -> None:
@@ -396,12 +399,7 @@ class MultiGARICQ(GARICQ):
                     f"MULTI-GARIC-Q shares one AEN: agent {k} ({m.fis.rulebase.name}) has "
                     f"{m.aen_a.shape[1]} AEN inputs, agent 0 has {teacher.aen_a.shape[1]}"
                 )
-            m.aen_a, m.aen_b, m.aen_c = teacher.aen_a, teacher.aen_b, teacher.aen_c
-        self._prev: tuple[float, float] | None = None
-
-    def on_episode_start(self, obs: Any, info: dict[str, Any]) -> None:
-        super().on_episode_start(obs, info)
-        self._prev = None
+            m.share_critic(teacher)
 
     def observe(
         self,
@@ -415,28 +413,21 @@ class MultiGARICQ(GARICQ):
     ) -> None:
         k = self._step[0]
         winner = self.members[k]
-        t = winner._t  # the winner's step: shared v[t,t], applied F', SAM draw
-        sigma = t["sigma"]  # σ of this step's SAM
-        # every other agent's recommendation F_j and ∂F_j/∂p_j at x (the first two of ``_asn``)
-        recommended = [
-            (j, *m._asn(m.inputs(obs))[:2]) for j, m in enumerate(self.members) if j != k
+        step = winner.rows.step  # the winner's step: the shared v[t,t], the applied F', σ
+        # every other agent's recommendation F_j and ∂F_j/∂p_j at x
+        others = [
+            (m, *m.rows.recommend(m.inputs(obs)[None])[:2])
+            for j, m in enumerate(self.members)
+            if j != k
         ]
         winner.observe(obs, action, reward, next_obs, terminated, truncated, info)
-        r_hat = winner._r_hat  # the shared critic's r̂ of this transition
-        v, F = t["v"], t["F"]
-        sign = (
-            0.0 if self._prev is None else float(np.sign((v - self._prev[0]) * (F - self._prev[1])))
-        )
-        if self.config.dv_dF == "none":
-            sign = 1.0
-        self._prev = (v, F)
+        r_hat = winner.rows.r_hat  # the shared critic's r̂ of this transition
+        sigma, F = step.sigma, step.F_applied
         c = self.config.hypothetical_clip
-        # GARIC's asn_perturbation="force" correlates r̂ with s · σ / sigma_scale
-        unit = sigma / self.config.sigma_scale if self.config.asn_perturbation == "force" else 1.0
-        if r_hat * sign != 0.0 and sigma > 0.0:  # σ = 0: F' = F_winner, no perturbation
-            for j, F_j, dF_j in recommended:
-                s_j = min(max((F - F_j) / sigma, -c), c) * unit
-                self.members[j]._update_asn(r_hat * s_j * sign, dF_j)
+        for m, F_j, dF_j in others:
+            # σ = 0: F' = F_winner, no perturbation of F_j to correlate (s_j = 0)
+            s_j = np.clip((F - F_j) / sigma, -c, c) if sigma[0] > 0.0 else np.zeros(1)
+            m.rows.learn_asn(r_hat, s_j, sigma, dF_j, step.v, F)
         self._learn_fq(next_obs, terminated, truncated, info)
 
 

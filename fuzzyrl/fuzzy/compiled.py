@@ -35,6 +35,10 @@ Fast paths (the same numbers; see ``docs/engine.md``)
   (:meth:`CompiledFIS._one_state`, :meth:`_Output.evaluate_one`).
 * Full-conjunction rulebases (every rule ``min``/``product`` of one term an input): only the rules
   whose terms are all nonzero are evaluated (:mod:`fuzzyrl.fuzzy.sparse`), when few can fire.
+* GARIC's family (one output, triangle labels with non-zero spreads, ``softmin``/``min``,
+  ``lmom``, no hedges or ``or``): :meth:`CompiledFIS.evaluate`, :meth:`CompiledFIS.gradient`,
+  :meth:`CompiledFIS.strengths` and calls run :class:`~fuzzyrl.fuzzy.triangle_lmom.TriangleLMOM`,
+  for one state, a batch and a population (``params=[B, n_params]``) alike.
 
 Edge cases (documented behaviour)
 ---------------------------------
@@ -61,6 +65,7 @@ from fuzzyrl.fuzzy.model import (
 )
 from fuzzyrl.fuzzy.sparse import SparsePlan, SparseStrengths
 from fuzzyrl.fuzzy.terms import FAMILIES, Family
+from fuzzyrl.fuzzy.triangle_lmom import TriangleLMOM
 from fuzzyrl.fuzzy.validate import problems
 
 Array = np.ndarray
@@ -682,6 +687,8 @@ class CompiledFIS:
                     self.conjunction == "product",
                     self.weights if self._weighted else None,
                 )
+        #: the fast path of GARIC's family (fuzzyrl.fuzzy.triangle_lmom), None: the general path
+        self._triangle_lmom = TriangleLMOM.build(self)
 
     # -- parameter access ---------------------------------------------------------------------
     def param_index(self, variable: str, term: str) -> slice:
@@ -745,6 +752,21 @@ class CompiledFIS:
         if not math.isfinite(sum(X.tolist())):
             self._raise_non_finite(X[None, :])
         return np.minimum(np.maximum(X, self.lo), self.hi), theta
+
+    def _fast(self, X: Array, params) -> tuple[Array, Array, int] | None:
+        """(clipped inputs, θ, B) when the triangle/LMOM fast path computes this call (the
+        rulebase is of its family and every label of θ has non-zero spreads), else None."""
+        if self._triangle_lmom is None:
+            return None
+        one = self._one_state(X, params)
+        if one is not None:
+            x, theta = one
+            B = 1
+        else:
+            x, _ = self._prepare(X)
+            B = len(x)
+            theta = self._theta(params, B)
+        return (x, theta, B) if self._triangle_lmom.applies(theta) else None
 
     def _theta(self, params, B: int) -> Array:
         """The parameters to evaluate with: :attr:`params`, or a population ``[B, n_params]``."""
@@ -867,6 +889,11 @@ class CompiledFIS:
     def strengths(self, X, params=None) -> Array:
         """Rule strengths [B, R] (or [R] for a single state)."""
         X = np.asarray(X, dtype=float)
+        fast = self._fast(X, params)
+        if fast is not None:
+            x, theta, _ = fast
+            w = self._triangle_lmom.strengths(theta, x)[1]
+            return w.reshape(-1, self.n_rules) if X.ndim == 2 else w.reshape(self.n_rules)
         one = self._one_state(X, params)
         if one is not None:
             return self._strengths_one(*one)[1]
@@ -884,6 +911,11 @@ class CompiledFIS:
         ``[B, n_params]`` — a population of agents evaluated in one call.
         """
         X = np.asarray(X, dtype=float)
+        fast = self._fast(X, params)
+        if fast is not None:
+            x, theta, B = fast
+            y, f, M, w = self._triangle_lmom.evaluate(theta, x)
+            return Evaluation(y.reshape(B, 1), w.reshape(B, -1), M.reshape(B, -1), f.reshape(B, 1))
         one = self._one_state(X, params)
         if one is not None:
             x, theta = one
@@ -898,6 +930,11 @@ class CompiledFIS:
     def __call__(self, X, params=None) -> Array:
         """Outputs [B, n_outputs] (or [n_outputs] for a single state); ``params`` as evaluate."""
         X = np.asarray(X, dtype=float)
+        fast = self._fast(X, params)
+        if fast is not None:
+            x, theta, _ = fast
+            y = self._triangle_lmom.evaluate(theta, x)[0]
+            return y.reshape(1) if X.ndim == 1 else y.reshape(-1, 1)
         one = self._one_state(X, params)
         if one is not None:
             x, theta = one
@@ -938,9 +975,23 @@ class CompiledFIS:
         and raise ``NotImplementedError``. ``params`` as in :meth:`evaluate` (with a population,
         row b's derivative is with respect to row b's parameters).
         """
+        X = np.asarray(X, dtype=float)
+        fast = self._fast(X, params)
+        if fast is not None:
+            x, theta, B = fast
+            y, f, dp, dx, M, w = self._triangle_lmom.gradient(theta, x)
+            dx *= x == X  # not clipped
+            return Gradient(
+                y.reshape(B, 1),
+                w.reshape(B, -1),
+                M.reshape(B, -1),
+                f.reshape(B, 1),
+                d_params=dp.reshape(B, 1, -1),
+                d_inputs=dx.reshape(B, 1, -1),
+            )
         Xp, _ = self._prepare(X)
         B = Xp.shape[0]
-        inside = Xp == np.asarray(X, dtype=float).reshape(B, -1)  # not clipped
+        inside = Xp == X.reshape(B, -1)  # not clipped
         theta = self._theta(params, B)
         M = self.memberships(Xp, theta)
         G = self._slots(M)

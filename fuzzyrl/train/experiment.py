@@ -230,8 +230,8 @@ def load_experiment(
 ) -> Experiment:
     """Read and check an experiment file.
 
-    ``overrides`` maps dotted keys (``"config.eta"``) to values set before checking (a sweep's
-    points); a problem with an overridden value is located at the key it replaces (or its
+    ``overrides`` maps dotted keys (``"config.learning_rate"``) to values set before checking (a
+    sweep's points); a problem with an overridden value is located at the key it replaces (or its
     nearest parent).
 
     Raises

@@ -5,13 +5,13 @@ A sweep file names an experiment file and the settings to vary, by dotted key in
     experiment: garic_cartpole.yaml     # relative to this file
     search: grid                        # or random (then `samples:` and optionally `search_seed:`)
     parameters:
-      config.eta: [0.5, 1.0]            # grid: a list of values
-      config.beta: [0.1, 0.2]
+      config.learning_rate: [0.5, 1.0]  # grid: a list of values
+      config.discount: [0.95, 0.98]
       # random: {uniform: [lo, hi]}, {log_uniform: [lo, hi]}, {choice: [...]} or a list (a choice)
     seeds: [0, 1]                       # or n_seeds: 2 (seeds 0..n-1); default: the experiment's
     backend: local                      # or ray
     workers: 2                          # default: the machine's cores
-    out: runs/garic_eta                 # as an experiment's: relative to the working directory;
+    out: runs/garic_lr                  # as an experiment's: relative to the working directory;
                                         # default runs/<this file's stem>
 
 Every (point, seed) pair is a *trial* (:mod:`fuzzyrl.train.trials`) with a stable id (a hash of

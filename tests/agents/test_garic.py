@@ -1,4 +1,4 @@
-"""GARIC (Berenji & Khedkar 1992): its equations, the fast kernel, detuning and learning."""
+"""GARIC (Berenji & Khedkar 1992): its equations, detuning and learning."""
 
 from __future__ import annotations
 
@@ -15,12 +15,10 @@ from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents import GARIC, GARICConfig
 from fuzzyrl.agents.garic import (
     _CENTRE_SPREAD,
-    _TriangleLMOMKernel,
     detune,
     mirror_map,
     trials_to_success,
 )
-from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.train.experiment import load_experiment, make_agent, run_seed
 from fuzzyrl.train.loop import learn
 from fuzzyrl.train.records import episode_seed
@@ -63,29 +61,8 @@ def _states(n: int, rng: np.random.Generator) -> np.ndarray:
     return X
 
 
-@pytest.mark.parametrize("conjunction", ["softmin", "min"])
-def test_kernel_equals_the_engine_and_follows_in_place_updates(base, conjunction) -> None:
-    rb = base.replace(operators=dataclasses.replace(base.operators, conjunction=conjunction))
-    fis = CompiledFIS(rb)
-    kernel = _TriangleLMOMKernel.build(fis)
-    assert kernel is not None
-    rng = np.random.default_rng(0)
-    for step in range(2):
-        for x in _states(300, rng):
-            g = fis.gradient(x[None, :])
-            F, dF, (mu_k, w_k) = kernel(x)
-            assert F == pytest.approx(g.outputs[0, 0], abs=1e-12)
-            np.testing.assert_allclose(dF, g.d_params[0, 0], atol=1e-10)
-            for mu, w in (kernel.features(x), (mu_k, w_k)):
-                np.testing.assert_allclose(w, g.strengths[0], atol=1e-12)
-                np.testing.assert_allclose(mu, g.memberships[0], atol=1e-12)
-        fis.params += rng.uniform(0.0, 0.01, fis.params.size) * (step + 1)  # feet move apart
-        fis.params[1::3] -= 0.005
-
-
-def test_kernel_is_not_used_where_it_does_not_apply(base) -> None:
+def test_a_rulebase_outside_the_engines_fast_path_learns_by_the_general_path(base) -> None:
     rb = base.replace(operators=dataclasses.replace(base.operators, conjunction="product"))
-    assert _TriangleLMOMKernel.build(CompiledFIS(rb)) is None
     agent = _agent(rb)
     obs = np.array([0.1, -0.2, 0.05, 0.3], np.float32)
     g = agent.fis.gradient(agent.inputs(obs)[None, :])
@@ -93,15 +70,15 @@ def test_kernel_is_not_used_where_it_does_not_apply(base) -> None:
 
 
 def test_an_asn_step_is_taken_in_centre_and_spreads_and_keeps_labels_valid(base) -> None:
-    agent = _agent(base, eta=0.1, eta_antecedent=0.02)
+    agent = _agent(base, learning_rate=0.1, antecedent_learning_rate=0.02)
     fis = agent.fis
     before = fis.params.copy()
     rng = np.random.default_rng(1)
     dF = rng.normal(size=fis.params.size)
-    agent._update_asn(0.5, dF)
+    agent.rows.update_asn(np.array([0.5]), dF[None])
     sl = fis.param_index("force", "PL")  # (a, b, c) = (c_C − s_L, c_C, c_C + s_R)
     ga, gb, gc = dF[sl]
-    rate = 0.1 * 20.0**2 / 20.0  # eta · W_force² / W_force
+    rate = 0.1 * 20.0**2 / 20.0  # learning_rate · W_force² / W_force
     a0, b0, c0 = before[sl]
     a1, b1, c1 = fis.params[sl]
     assert b1 - b0 == pytest.approx(0.5 * rate * (ga + gb + gc))  # Δc_C
@@ -111,7 +88,7 @@ def test_an_asn_step_is_taken_in_centre_and_spreads_and_keeps_labels_valid(base)
         np.array([ga, gb, gc]) @ _CENTRE_SPREAD, [2 * ga + gb + gc, ga + gb + gc, ga + gb + 2 * gc]
     )
     # a huge step cannot invert a label: spreads are clipped at min_spread × the range width
-    agent._update_asn(1e6, dF)
+    agent.rows.update_asn(np.array([1e6]), dF[None])
     P = fis.params.reshape(-1, 3)
     assert (P[:, 1] - P[:, 0] >= 0.001 * 0.42 - 1e-12).all()
     assert (P[:, 2] - P[:, 1] >= 0.001 * 0.42 - 1e-12).all()
@@ -119,38 +96,46 @@ def test_an_asn_step_is_taken_in_centre_and_spreads_and_keeps_labels_valid(base)
 
 def test_internal_reinforcement_and_aen_updates_are_the_papers(base) -> None:
     agent = _agent(
-        base, beta=0.2, beta_h=0.05, gamma=0.9, eta=0.0, eta_antecedent=0.0, sam_sigma="r_hat"
+        base,
+        critic_learning_rate=0.2,
+        critic_hidden_learning_rate=0.05,
+        discount=0.9,
+        learning_rate=0.0,
+        antecedent_learning_rate=0.0,
+        sam_sigma="r_hat",
     )
+    rows = agent.rows
     obs = np.array([0.1, 0.2, 0.05, -0.1], np.float32)
     nxt = np.array([0.11, 0.25, 0.04, -0.2], np.float32)
 
     def value(o):
-        u = agent._aen_input(agent.inputs(o))
-        return agent._value(u, agent._hidden(u)), u, agent._hidden(u)
+        u = rows.aen_input(agent.inputs(o)[None])
+        y, v = rows.critic(u)
+        return v[0], u[0], y[0]
 
     for terminated, truncated in [(False, False), (False, True), (True, False)]:
         agent.on_episode_start(obs, {})
-        assert agent._r_hat == 0.0  # r̂ = 0 at the start of a trial
+        assert rows.r_hat.tolist() == [0.0]  # r̂ = 0 at the start of a trial
         agent.act(obs)
         v, u, y = value(obs)
         v1, _, _ = value(nxt)
         a, b, c = agent.aen_a.copy(), agent.aen_b.copy(), agent.aen_c.copy()
         agent.observe(obs, None, 0.0, nxt, terminated, truncated, {"failure": terminated})
         r_hat = -1.0 - v if terminated else 0.9 * v1 - v  # truncation bootstraps
-        assert agent._r_hat == pytest.approx(r_hat)
+        assert rows.r_hat[0] == pytest.approx(r_hat)
         np.testing.assert_allclose(agent.aen_b, b + 0.2 * r_hat * u)
         np.testing.assert_allclose(agent.aen_c, c + 0.2 * r_hat * y)
         np.testing.assert_allclose(
             agent.aen_a, a + 0.05 * r_hat * np.outer(y * (1 - y) * np.sign(c), u)
         )
     # SAM: σ = sigma_scale · exp(−r̂), r̂ clipped to [−1, 1] ...
-    agent._r_hat = 0.3
-    assert agent._sigma(-0.5) == pytest.approx(agent.config.sigma_scale * np.exp(-0.3))
-    agent._r_hat = -7.0
-    assert agent._sigma(-0.5) == pytest.approx(agent.config.sigma_scale * np.e)
+    rows.r_hat[:] = 0.3
+    assert rows.sigma(np.array([-0.5]))[0] == pytest.approx(agent.config.sigma_scale * np.exp(-0.3))
+    rows.r_hat[:] = -7.0
+    assert rows.sigma(np.array([-0.5]))[0] == pytest.approx(agent.config.sigma_scale * np.e)
     # ... or of the AEN's prediction: sigma_scale · clip(−v, 0, 1)
     srv = _agent(base, sam_sigma="value", sigma_scale=2.0)
-    assert [srv._sigma(v) for v in (0.3, -0.25, -4.0)] == [0.0, 0.5, 2.0]
+    assert srv.rows.sigma(np.array([0.3, -0.25, -4.0])).tolist() == [0.0, 0.5, 2.0]
 
 
 def test_the_asn_update_of_the_force_perturbation_fades_with_sigma(base) -> None:
@@ -158,9 +143,12 @@ def test_the_asn_update_of_the_force_perturbation_fades_with_sigma(base) -> None
     nxt = np.array([0.11, 0.25, 0.04, -0.2], np.float32)
     steps = {}
     for kind in ("s", "force"):
-        agent = _agent(base, seed=3, trace=0.0, eta_antecedent=0.0, asn_perturbation=kind)
+        agent = _agent(
+            base, seed=3, trace_decay=0.0, antecedent_learning_rate=0.0, asn_perturbation=kind
+        )
         agent.act(obs)
-        agent._t["sigma"] = 0.25 * agent.config.sigma_scale  # as the SAM had drawn at σ/4
+        sigma = np.array([0.25 * agent.config.sigma_scale])  # as the SAM had drawn at σ/4
+        agent.rows.step = dataclasses.replace(agent.rows.step, sigma=sigma)
         before = agent.fis.params.copy()
         agent.observe(obs, None, 0.0, nxt, True, False, {"failure": True})
         steps[kind] = agent.fis.params - before
@@ -176,9 +164,9 @@ def test_sigma_decays_with_the_steps_balanced_in_a_trial(base) -> None:
     for _ in range(3):
         agent.act(obs)
         agent.observe(obs, None, 0.0, obs, False, False, {})
-    assert agent._sigma(-1.0) == pytest.approx(2.0 * 0.5**3)
+    assert agent.rows.sigma(np.array([-1.0]))[0] == pytest.approx(2.0 * 0.5**3)
     agent.on_episode_start(obs, {})
-    assert agent._sigma(-1.0) == pytest.approx(2.0)
+    assert agent.rows.sigma(np.array([-1.0]))[0] == pytest.approx(2.0)
 
 
 def test_without_the_aen_the_internal_reinforcement_is_the_failure_signal(base) -> None:
@@ -188,7 +176,7 @@ def test_without_the_aen_the_internal_reinforcement_is_the_failure_signal(base) 
     for terminated, expected in [(False, 0.0), (True, -1.0)]:
         agent.act(obs)
         agent.observe(obs, None, 1.0, obs, terminated, False, {"failure": terminated})
-        assert agent._r_hat == expected
+        assert agent.rows.r_hat.tolist() == [expected]
     np.testing.assert_array_equal(agent.aen_b, aen)
 
 
@@ -267,7 +255,7 @@ def test_mirror_tying_keeps_every_label_the_mirror_of_its_mirrors_changes(base) 
     rb = detune(base, 4, low=0.0, high=0.05, terms=["PL", "PM", "ZE", "NM", "NL"])
     changes, ze = {}, None
     for tying in (False, True):
-        agent = _agent(rb, seed=2, trace=0.9, asn_perturbation="force", mirror_tying=tying)
+        agent = _agent(rb, seed=2, trace_decay=0.9, asn_perturbation="force", mirror_tying=tying)
         start = agent.fis.params.copy()
         learn(agent, _env(), total_steps=3_000, progress_bar=False)
         changes[tying] = agent.fis.params - start

@@ -23,8 +23,18 @@ TOL = 1e-9
     "options",
     [
         {"asn_perturbation": "force", "sigma_decay": 0.99, "sam_sigma": "value"},
-        {"asn_perturbation": "force", "sigma_decay": 0.995, "sam_sigma": "r_hat", "trace": 0.0},
-        {"asn_perturbation": "force", "sam_sigma": "value", "trace": 0.9, "mirror_tying": True},
+        {
+            "asn_perturbation": "force",
+            "sigma_decay": 0.995,
+            "sam_sigma": "r_hat",
+            "trace_decay": 0.0,
+        },
+        {
+            "asn_perturbation": "force",
+            "sam_sigma": "value",
+            "trace_decay": 0.9,
+            "mirror_tying": True,
+        },
     ],
 )
 def test_members_equal_single_agents_with_the_force_perturbation_and_sigma_decay(options):

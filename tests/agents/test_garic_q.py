@@ -10,7 +10,9 @@ from gymnasium import spaces
 import envs  # noqa: F401 - registers fuzzyrl/CartPoleContinuous-v0
 from fuzzyrl import load_rulebase, rulebase_path
 from fuzzyrl.agents import agent_class
+from fuzzyrl.agents.garic import mirror_map
 from fuzzyrl.agents.garic_q import GARICQ, GARICQConfig, MultiGARICQ
+from fuzzyrl.fuzzy.compiled import CompiledFIS
 from fuzzyrl.train.callbacks import Callback
 from fuzzyrl.train.loop import learn
 
@@ -54,7 +56,9 @@ def two_rule_society(**cfg) -> GARICQ:
     rb = load_rulebase("two.yaml", text=TWO_RULES)
     obs = spaces.Box(0.0, 1.0, (1,), np.float32)
     act = spaces.Box(-1.0, 1.0, (1,), np.float32)
-    config = GARICQConfig(**{"eta": 0.0, "eta_antecedent": 0.0, "temperature": 0.002, **cfg})
+    config = GARICQConfig(
+        **{"learning_rate": 0.0, "antecedent_learning_rate": 0.0, "temperature": 0.002, **cfg}
+    )
     agent = GARICQ(rb, obs, act, seed=0, config=config, society=[rb])
     agent.fq(0)[:] = [-0.2, -0.4]  # FQ_0(0.25) = -0.25, FQ_0(0.5) = -0.3
     agent.fq(1)[:] = [-0.9, 0.5]  # FQ_1(0.25) = -0.55, FQ_1(0.5) = -0.2
@@ -62,7 +66,7 @@ def two_rule_society(**cfg) -> GARICQ:
 
 
 def test_fq_values_and_their_update_by_hand():
-    agent = two_rule_society(q_beta=0.5, q_gamma=0.99, q_lambda=0.8)
+    agent = two_rule_society(q_learning_rate=0.5, q_discount=0.99, q_rule_scale=0.8)
     x, y = np.array([0.25]), np.array([0.5])
     np.testing.assert_allclose(agent.values(agent.strengths(x)), [-0.25, -0.55])
     agent.on_episode_start(x, {})
@@ -81,7 +85,7 @@ def test_fq_values_and_their_update_by_hand():
     [(True, False, -1.0), (False, True, 0.99 * -0.2)],  # failure: V(y) = 0; horizon: bootstrap
 )
 def test_failure_does_not_bootstrap_and_the_horizon_does(terminated, truncated, target):
-    agent = two_rule_society(q_beta=0.5, q_gamma=0.99)
+    agent = two_rule_society(q_learning_rate=0.5, q_discount=0.99)
     x, y = np.array([0.25]), np.array([0.5])
     agent.on_episode_start(x, {})
     agent.act(x)
@@ -132,8 +136,8 @@ def test_selection_concentrates_on_the_clearly_better_agent():
     env = cartpole(1000)
     cfg = GARICQConfig(
         observation=OBS,
-        eta=0.0,
-        eta_antecedent=0.0,
+        learning_rate=0.0,
+        antecedent_learning_rate=0.0,
         sam_sigma="r_hat",
         sigma_scale=1.0,
         temperature_decay=0.9995,
@@ -236,10 +240,10 @@ def test_multi_garic_q_hypothetical_steps_follow_garics_perturbation_rule():
             agents=2,
             temperature=0.002,
             asn_perturbation=kind,
-            trace=0.0,
+            trace_decay=0.0,
             sam_sigma="r_hat",
-            eta=0.01,  # small steps: no label reaches its smallest spread (a linear step)
-            eta_antecedent=0.0,
+            learning_rate=0.01,  # small steps: no label reaches its smallest spread (linear)
+            antecedent_learning_rate=0.0,
         )
         agent = MultiGARICQ(
             shipped("cartpole_garic"), env.observation_space, env.action_space, 1, cfg
@@ -250,9 +254,9 @@ def test_multi_garic_q_hypothetical_steps_follow_garics_perturbation_rule():
         agent.on_episode_start(obs, {})
         agent.act(obs)  # the takeover step
         agent.observe(obs, None, 0.0, obs, False, False, {})
-        agent.members[0]._r_hat = 0.5  # the winner's last r̂: σ = sigma_scale · e^-0.5
+        agent.members[0].rows.r_hat[:] = 0.5  # the winner's last r̂: σ = sigma_scale · e^-0.5
         agent.act(obs)
-        sigma = agent.members[0]._t["sigma"]
+        sigma = agent.members[0].rows.step.sigma[0]
         before = loser.fis.params.copy()
         nxt = obs + np.float32(0.01)
         agent.observe(obs, None, 0.0, nxt, True, False, {"failure": True})
@@ -260,3 +264,55 @@ def test_multi_garic_q_hypothetical_steps_follow_garics_perturbation_rule():
     (step_s, _), (step_force, unit) = steps["s"], steps["force"]
     assert np.abs(step_s).max() > 0.0 and 0.0 < unit < 1.0
     np.testing.assert_allclose(step_force, unit * step_s, atol=1e-12)
+
+
+def _hypothetical_steps(**options) -> list[np.ndarray]:
+    """A loser's parameter changes over three MULTI-GARIC-Q steps (agent 0 wins every one)."""
+    env = cartpole(200)
+    cfg = GARICQConfig(
+        observation=OBS,
+        agents=2,
+        temperature=0.002,
+        sam_sigma="r_hat",
+        learning_rate=0.01,  # small steps: no label reaches its smallest spread (linear)
+        antecedent_learning_rate=0.0,
+        **options,
+    )
+    agent = MultiGARICQ(shipped("cartpole_garic"), env.observation_space, env.action_space, 1, cfg)
+    agent.fq(1)[:] = -5.0
+    loser = agent.members[1]
+    obs, _ = env.reset(seed=3)
+    agent.on_episode_start(obs, {})
+    steps = []
+    for _ in range(3):
+        before = loser.fis.params.copy()
+        agent.act(obs)
+        nxt = obs + np.float32(0.01)
+        agent.observe(obs, None, 0.0, nxt, False, False, {})
+        steps.append(loser.fis.params - before)
+        obs = nxt
+    return steps
+
+
+def test_multi_garic_q_hypothetical_steps_follow_garics_asn_trace():
+    """A society member's hypothetical ASN steps go through GARIC's trace e ← λ e + (1 − λ) s ∂F/∂p:
+    the first step of a trial is (1 − λ) times the untraced one, and later steps carry the
+    earlier steps' perturbations on (the same draws with and without the trace)."""
+    plain = _hypothetical_steps(trace_decay=0.0)
+    traced = _hypothetical_steps(trace_decay=0.75)
+    assert np.abs(plain[0]).max() > 0.0
+    np.testing.assert_allclose(traced[0], 0.25 * plain[0], atol=1e-12)
+    assert not np.allclose(traced[1], 0.25 * plain[1], atol=1e-9)  # the trace carries step 1 on
+
+
+def test_multi_garic_q_hypothetical_steps_follow_mirror_tying():
+    """With mirror_tying a society member's hypothetical steps are mirror-symmetric."""
+    step = sum(_hypothetical_steps(trace_decay=0.5, mirror_tying=True))
+    rb = shipped("cartpole_garic")
+    names = CompiledFIS(rb).param_names
+    gap = 0.0
+    for (var, term), mterm in mirror_map(rb).items():
+        own = np.array([step[names.index(f"{var}.{term}.{p}")] for p in "abc"])
+        mirror = np.array([step[names.index(f"{var}.{mterm}.{p}")] for p in "cba"])
+        gap = max(gap, np.abs(own + mirror).max())
+    assert np.abs(step).max() > 1e-6 and gap < 1e-12

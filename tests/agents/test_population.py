@@ -93,13 +93,17 @@ def test_fql_population_members_equal_the_single_agents(case):
 
 GARIC_CASES = {
     "paper": GARICConfig(
-        observation=CARTPOLE_OBS, dv_dF="sign", trace=0.0, aen_inputs="state", sam_sigma="r_hat"
+        observation=CARTPOLE_OBS,
+        dv_dF="sign",
+        trace_decay=0.0,
+        aen_inputs="state",
+        sam_sigma="r_hat",
     ),
     "defaults": GARICConfig(observation=CARTPOLE_OBS),
     "traces-correlated-sam-strength-critic": GARICConfig(
         observation=CARTPOLE_OBS,
-        trace=0.8,
-        aen_trace=0.5,
+        trace_decay=0.8,
+        critic_trace_decay=0.5,
         sam_correlation=0.5,
         aen_inputs="strengths",
         dv_dF="none",
@@ -250,14 +254,14 @@ def test_perception_q_rows_equal_the_single_learners(config):
     assert not np.allclose(pop.theta[0], pop.theta[1])  # independently
 
 
-@pytest.mark.parametrize("conjunction", ["min", "product"])  # kernel's min path; the engine's
+#: the engine's triangle/LMOM fast path (min), its general path (product)
+@pytest.mark.parametrize("conjunction", ["min", "product"])
 def test_garic_population_other_conjunctions(conjunction):
     base = _garic_rulebase()
     rb = base.replace(operators=dataclasses.replace(base.operators, conjunction=conjunction))
     config = GARIC_CASES["defaults"]
     env = gym.make(CARTPOLE)
     pop = GARICPopulation(rb, env.observation_space, env.action_space, seeds=SEEDS, config=config)
-    assert (pop.members[0]._kernel is None) == (conjunction == "product")
     records = learn(pop, [gym.make(CARTPOLE) for _ in SEEDS], total_steps=200)
     for i, (single, single_records) in enumerate(_singles(GARIC, rb, CARTPOLE, config, 200)):
         _assert_same_run(records[i], pop.members[i], single, single_records, ("aen_b",))

@@ -24,7 +24,7 @@ rulebase: cartpole_garic.yaml
 detune: {low: 0.02, high: 0.1}
 config:
   observation: [x, x_dot, theta, theta_dot]
-  eta: 0.3
+  learning_rate: 0.3
 seeds: 2
 max_trials: 3
 checkpoint_every: {episodes: 2}
@@ -41,8 +41,8 @@ def _write(tmp_path: Path, text: str, name: str = "exp.yaml") -> Path:
     ("change", "line", "col", "message"),
     [
         (("agent: garic", "agent: garik"), 4, 8, "unknown agent 'garik' — did you mean 'garic'?"),
-        (("  eta: 0.3", "  etaa: 0.3"), 9, 3, "unknown GARICConfig field 'etaa' — did you mean 'eta'?"),  # noqa: E501
-        (("  eta: 0.3", "  eta: fast"), 9, 8, "GARICConfig.eta must be float, got str 'fast'"),
+        (("  learning_rate: 0.3", "  learning_ratee: 0.3"), 9, 3, "unknown GARICConfig field 'learning_ratee' — did you mean 'learning_rate'?"),  # noqa: E501
+        (("  learning_rate: 0.3", "  learning_rate: fast"), 9, 18, "GARICConfig.learning_rate must be float, got str 'fast'"),  # noqa: E501
         (("max_trials: 3", "max_trails: 3"), 11, 1, "unknown key 'max_trails' in the experiment"),
         (("max_trials: 3", "max_trials: 0"), 11, 13, "'max_trials' must be an integer ≥ 1, got 0"),
         (("seeds: 2", "seeds: [0, x]"), 10, 8, "'seeds' must be a count or a list of integers"),
@@ -103,10 +103,10 @@ def test_every_problem_is_reported_at_once_and_a_missing_budget_is_one(tmp_path:
 
 
 def test_the_cli_prints_located_problems_and_exits_2(tmp_path: Path, capsys) -> None:
-    path = _write(tmp_path, GOOD.replace("  eta: 0.3", "  etaa: 0.3"))
+    path = _write(tmp_path, GOOD.replace("  learning_rate: 0.3", "  learning_ratee: 0.3"))
     assert main(["train", str(path)]) == 2
     out = capsys.readouterr()
-    assert out.out.startswith(f"{path}:9:3: unknown GARICConfig field 'etaa'")
+    assert out.out.startswith(f"{path}:9:3: unknown GARICConfig field 'learning_ratee'")
     assert "Traceback" not in out.out + out.err
     _write(tmp_path, "env: [unclosed\n", "broken.yaml")
     assert main(["train", str(tmp_path / "broken.yaml")]) == 2
@@ -117,9 +117,10 @@ def test_the_cli_prints_located_problems_and_exits_2(tmp_path: Path, capsys) -> 
 
 def test_overrides_replace_dotted_keys_and_are_checked(tmp_path: Path) -> None:
     path = _write(tmp_path, GOOD)
-    assert load_experiment(path, overrides={"config.eta": 0.7}).config["eta"] == 0.7
-    with pytest.raises(RulebaseError, match="did you mean 'beta'"):
-        load_experiment(path, overrides={"config.betta": 0.7})
+    exp = load_experiment(path, overrides={"config.learning_rate": 0.7})
+    assert exp.config["learning_rate"] == 0.7
+    with pytest.raises(RulebaseError, match="did you mean 'discount'"):
+        load_experiment(path, overrides={"config.discont": 0.7})
 
 
 def test_train_writes_the_run_folder_and_evaluate_reads_it(tmp_path: Path, capsys) -> None:

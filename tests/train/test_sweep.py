@@ -37,7 +37,7 @@ total_steps: 1500
 GRID = """\
 experiment: experiment.yaml
 parameters:
-  config.eta: [0.5, 2.0]
+  config.learning_rate: [0.5, 2.0]
 seeds: [0, 1]
 workers: 2
 out: {out}
@@ -86,17 +86,17 @@ def test_trial_id_is_a_stable_hash_of_point_and_seed() -> None:
 
 def test_random_search_draws_the_same_points_from_the_same_file(tmp_path: Path) -> None:
     params = (
-        Parameter("config.eta", "log_uniform", (1e-3, 1.0)),
-        Parameter("config.beta", "uniform", (0.1, 0.3)),
+        Parameter("config.learning_rate", "log_uniform", (1e-3, 1.0)),
+        Parameter("config.critic_learning_rate", "uniform", (0.1, 0.3)),
         Parameter("config.hidden", "choice", (3, 5, 7)),
     )
     kw = dict(source=tmp_path, experiment=tmp_path, parameters=params, seeds=(0,), out=tmp_path)
     first = Sweep(search="random", samples=50, **kw).points()
     assert first == Sweep(search="random", samples=50, **kw).points()
     assert first != Sweep(search="random", samples=50, search_seed=1, **kw).points()
-    eta = np.array([p["config.eta"] for p in first])
+    eta = np.array([p["config.learning_rate"] for p in first])
     assert ((1e-3 <= eta) & (eta <= 1.0)).all() and (eta < 0.03).mean() > 0.3  # log-spread
-    assert all(0.1 <= p["config.beta"] <= 0.3 for p in first)
+    assert all(0.1 <= p["config.critic_learning_rate"] <= 0.3 for p in first)
     assert {p["config.hidden"] for p in first} == {3, 5, 7}
 
 
@@ -125,9 +125,9 @@ BAD = """\
 experiment: experiment.yaml
 serch: grid
 parameters:
-  config.etaa: [0.5]
-  cofig.beta: [0.1]
-  config.gamma: {uniform: [0.1, 0.2]}
+  config.learning_ratee: [0.5]
+  cofig.discount: [0.1]
+  config.discount: {uniform: [0.1, 0.2]}
   config.hidden: [2, "x"]
   seeds: [1, 2]
 seeds: [0, 0]
@@ -144,8 +144,8 @@ def test_bad_sweep_file_gets_located_errors(folder: Path) -> None:
     assert all(p.where.file == str(path) for p in info.value.problems)
     expected = [
         (2, 1, "unknown key 'serch' in the sweep file — did you mean 'search'?"),
-        (4, 17, "did you mean 'eta'?"),
-        (5, 3, "unknown experiment key 'cofig' in 'cofig.beta' — did you mean 'config'?"),
+        (4, 27, "did you mean 'learning_rate'?"),
+        (5, 3, "unknown experiment key 'cofig' in 'cofig.discount' — did you mean 'config'?"),
         (6, 3, "needs search: random"),
         (7, 22, "config.hidden = 'x': GARICConfig.hidden must be int"),
         (8, 3, "'seeds' is set by the sweep"),
@@ -164,17 +164,19 @@ def test_bad_sweep_file_gets_located_errors(folder: Path) -> None:
         ("", 1, "empty file: expected a sweep file: a mapping with keys experiment, search"),
         ("- 1\n", 1, "expected a sweep file"),
         (
-            "experiment: experiment.yaml\nparameters: {config.eta: !!python/name:os.system []}\n",
+            "experiment: experiment.yaml\n"
+            "parameters: {config.learning_rate: !!python/name:os.system []}\n",
             2,
             "YAML tags such as '!!python/name:os.system' are not allowed",
         ),
         (
-            "parameters: {config.eta: [1]}\nexperiment: nowhere.yaml\n",
+            "parameters: {config.learning_rate: [1]}\nexperiment: nowhere.yaml\n",
             2,
             "experiment file not found",
         ),
         (
-            "experiment: experiment.yaml\nsearch: random\nparameters: {config.eta: [1]}\n",
+            "experiment: experiment.yaml\nsearch: random\n"
+            "parameters: {config.learning_rate: [1]}\n",
             2,
             "search: random needs samples",
         ),
@@ -196,17 +198,17 @@ def test_local_sweep_writes_trials_summary_and_curves(local: Sweep) -> None:
     results = _results(local)
     assert len(results) == 4
     rows = (local.out / "trials.csv").read_text().splitlines()
-    assert rows[0].split(",")[:3] == ["trial", "config.eta", "seed"] and len(rows) == 5
+    assert rows[0].split(",")[:3] == ["trial", "config.learning_rate", "seed"] and len(rows) == 5
     summary = (local.out / "summary.csv").read_text().splitlines()
     header = summary[0].split(",")
-    assert len(summary) == 3 and header[:2] == ["config.eta", "n_seeds"]
+    assert len(summary) == 3 and header[:2] == ["config.learning_rate", "n_seeds"]
     metric = next(iter(next(iter(results.values()))["metrics"]))
     for row in summary[1:]:
         values = dict(zip(header, row.split(","), strict=True))
         per_seed = [
             r["metrics"][metric]
             for r in results.values()
-            if r["point"]["config.eta"] == float(values["config.eta"])
+            if r["point"]["config.learning_rate"] == float(values["config.learning_rate"])
         ]
         mean, half = mean_ci95(per_seed)
         assert float(values[f"{metric}_mean"]) == pytest.approx(mean)
@@ -304,6 +306,6 @@ def test_nothing_but_the_ray_backend_imports_ray() -> None:
     [("", (0, 1, 2)), ("n_seeds: 2\n", (0, 1)), ("seeds: [7, 3]\n", (7, 3))],
 )
 def test_seeds_default_to_the_experiments(folder: Path, seeds: str, expected: tuple) -> None:
-    text = f"experiment: experiment.yaml\nparameters: {{config.eta: [1.0]}}\n{seeds}"
+    text = f"experiment: experiment.yaml\nparameters: {{config.learning_rate: [1.0]}}\n{seeds}"
     sweep = load_sweep(_write(folder / "seeds.yaml", text))
     assert sweep.seeds == expected and [t.seed for t in sweep.trials()] == list(expected)
