@@ -214,31 +214,35 @@ class GARICRows:
     params, aen_a, aen_b, aen_c
         The learned arrays with a leading row axis, ``[B, n_params]``, ``[B, hidden, n]``,
         ``[B, n]``, ``[B, hidden]``; updated in place (a single agent passes views of its own
-        arrays, a population stacked copies of its members').
+        arrays, a population stacked copies of its members'). ``params=None``: one row, the
+        engine's own :attr:`~fuzzyrl.fuzzy.compiled.CompiledFIS.params` (a single agent's; the
+        engine then evaluates one state, its cheapest call).
     """
 
     def __init__(
         self,
         fis: CompiledFIS,
         config: GARICConfig,
-        params: Array,
+        params: Array | None,
         aen_a: Array,
         aen_b: Array,
         aen_c: Array,
     ) -> None:
         self.fis, self.config = fis, config
-        self.params, self.aen_a, self.aen_b, self.aen_c = params, aen_a, aen_b, aen_c
+        self._own = params is None  # the engine's own parameter vector, one row
+        self.params = fis.params[None] if params is None else params
+        self.aen_a, self.aen_b, self.aen_c = aen_a, aen_b, aen_c
         self._mid = 0.5 * (fis.lo + fis.hi)
         self._half = 0.5 * (fis.hi - fis.lo)
         self._groups = _update_groups(fis, config)
         self._mirror: tuple[Array, Array] | None = None  # built at the first ASN step
-        B = len(params)
+        B = len(self.params)
         self.r_hat = np.zeros(B)  #: the last step's r̂ [B]
         self.s = np.zeros(B)
         self.decay = np.ones(B)  # sigma_decay^(steps balanced in the row's trial)
         self.prev_v = np.full(B, np.nan)  # v and F' of the previous step (nan: none in the trial)
         self.prev_F = np.full(B, np.nan)
-        self.trace = np.zeros(params.shape)
+        self.trace = np.zeros(self.params.shape)
         self.aen_traces = (np.zeros(aen_b.shape), np.zeros(aen_c.shape), np.zeros(aen_a.shape))
         self.stats = np.zeros((3, B))  # steps, Σ r̂, Σ σ of the current episode
         self.step: GARICStep | None = None  #: the last :meth:`act`'s
@@ -267,7 +271,7 @@ class GARICRows:
     def recommend(self, X: Array) -> tuple[Array, Array, tuple[Array, Array]]:
         """The ASN at the rows' states ``X[B, n_inputs]``: F [B], ∂F/∂params [B, n_params] and
         (memberships, strengths) there."""
-        g = self.fis.gradient(X, params=self.params)
+        g = self.fis.gradient(X[0]) if self._own else self.fis.gradient(X, params=self.params)
         return g.outputs[:, 0], g.d_params[:, 0], (g.memberships, g.strengths)
 
     def aen_input(self, X: Array, features: tuple[Array, Array] | None = None) -> Array:
@@ -278,15 +282,15 @@ class GARICRows:
             f = (X - self._mid) / self._half
         else:
             if features is None:
-                ev = self.fis.evaluate(X, params=self.params)
+                ev = self.fis.evaluate(X[0]) if self._own else self.fis.evaluate(X, self.params)
                 features = ev.memberships, ev.strengths
             f = features[1] if kind == "strengths" else features[0]
         return np.concatenate([f, np.ones((len(X), 1))], axis=1)
 
     def critic(self, U: Array) -> tuple[Array, Array]:
         """The AEN's hidden units y [B, hidden] and value v [B] of inputs ``U``."""
-        Y = 1.0 / (1.0 + np.exp(-np.einsum("bhn,bn->bh", self.aen_a, U)))
-        return Y, np.einsum("bn,bn->b", self.aen_b, U) + np.einsum("bh,bh->b", self.aen_c, Y)
+        Y = 1.0 / (1.0 + np.exp(-(self.aen_a @ U[:, :, None])[:, :, 0]))
+        return Y, np.add.reduce(self.aen_b * U, axis=1) + np.add.reduce(self.aen_c * Y, axis=1)
 
     def sigma(self, V: Array) -> Array:
         """The SAM's σ [B]: of the last r̂ (the paper's, r̂ clipped to [−1, 1]) or of the AEN's
@@ -294,8 +298,8 @@ class GARICRows:
         cfg = self.config
         scale = cfg.sigma_scale * self.decay
         if cfg.sam_sigma == "value":
-            return scale * np.clip(-V, 0.0, 1.0)
-        return scale * np.exp(-np.clip(self.r_hat, -1.0, 1.0))
+            return scale * np.minimum(np.maximum(-V, 0.0), 1.0)
+        return scale * np.exp(-np.minimum(np.maximum(self.r_hat, -1.0), 1.0))
 
     # -- a step --------------------------------------------------------------------------------
     def act(self, X: Array, noise: Array) -> GARICStep:
@@ -319,7 +323,9 @@ class GARICRows:
         self.learn_asn(r_hat, step.s, step.sigma, step.dF, step.v, step.F_applied)
         self.r_hat = r_hat
         self.decay *= self.config.sigma_decay
-        self.stats += [np.ones_like(r_hat), r_hat, step.sigma]
+        self.stats[0] += 1.0
+        self.stats[1] += r_hat
+        self.stats[2] += step.sigma
 
     def reinforce(self, step: GARICStep, failure: Array, terminated: Array, X_next: Array) -> Array:
         """The internal reinforcement r̂ [B] of ``step``'s transition, after which the AEN
@@ -337,14 +343,10 @@ class GARICRows:
                 trace *= cfg.critic_trace_decay
                 trace += e
             es = list(self.aen_traces)
-        weights = (self.aen_b, self.aen_c, self.aen_a)
-        rates = (
-            cfg.critic_learning_rate,
-            cfg.critic_learning_rate,
-            cfg.critic_hidden_learning_rate,
-        )
-        for w, rate, e in zip(weights, rates, es, strict=True):
-            w += (rate * r_hat).reshape(-1, *(1,) * (e.ndim - 1)) * e
+        gain = cfg.critic_learning_rate * r_hat[:, None]
+        self.aen_b += gain * es[0]
+        self.aen_c += gain * es[1]
+        self.aen_a += (cfg.critic_hidden_learning_rate * r_hat[:, None, None]) * es[2]
         return r_hat
 
     def learn_asn(
@@ -392,7 +394,8 @@ class GARICRows:
         n = len(rows)
         if not n:
             return
-        if n == len(gain):
+        whole = n == len(gain)
+        if whole:  # every row: views, updated in place
             rows = slice(None)
         gain, dF = gain[rows], dF[rows]
         mirror = self._mirror_tying()
@@ -411,7 +414,8 @@ class GARICRows:
                     )
                 np.minimum(P[..., 0], P[..., 1] - group.min_spread, out=P[..., 0])
                 np.maximum(P[..., 2], P[..., 1] + group.min_spread, out=P[..., 2])
-                self.params[rows, sl] = P.reshape(n, -1)
+                if not whole:  # P is a copy of the rows
+                    self.params[rows, sl] = P.reshape(n, -1)
             else:
                 self.params[rows, sl] += (gain[:, None] * group.rate) * dF[:, sl]
 
@@ -452,7 +456,7 @@ class GARIC(RulebaseLearner):
         self.rows = GARICRows(
             self.fis,
             self.config,
-            self.fis.params[None],
+            None,
             self.aen_a[None],
             self.aen_b[None],
             self.aen_c[None],

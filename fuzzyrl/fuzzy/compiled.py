@@ -35,7 +35,7 @@ Fast paths (the same numbers; see ``docs/engine.md``)
   (:meth:`CompiledFIS._one_state`, :meth:`_Output.evaluate_one`).
 * Full-conjunction rulebases (every rule ``min``/``product`` of one term an input): only the rules
   whose terms are all nonzero are evaluated (:mod:`fuzzyrl.fuzzy.sparse`), when few can fire.
-* GARIC's family (one output, triangle labels with non-zero spreads, ``softmin``/``min``,
+* GARIC's family (one output, triangle labels (with non-zero spreads), ``softmin``/``min``,
   ``lmom``, no hedges or ``or``): :meth:`CompiledFIS.evaluate`, :meth:`CompiledFIS.gradient`,
   :meth:`CompiledFIS.strengths` and calls run :class:`~fuzzyrl.fuzzy.triangle_lmom.TriangleLMOM`,
   for one state, a batch and a population (``params=[B, n_params]``) alike.
@@ -754,19 +754,15 @@ class CompiledFIS:
         return np.minimum(np.maximum(X, self.lo), self.hi), theta
 
     def _fast(self, X: Array, params) -> tuple[Array, Array, int] | None:
-        """(clipped inputs, θ, B) when the triangle/LMOM fast path computes this call (the
-        rulebase is of its family and every label of θ has non-zero spreads), else None."""
+        """(clipped inputs, θ, B) of a call the triangle/LMOM fast path can compute (the
+        rulebase is of its family), else None."""
         if self._triangle_lmom is None:
             return None
         one = self._one_state(X, params)
         if one is not None:
-            x, theta = one
-            B = 1
-        else:
-            x, _ = self._prepare(X)
-            B = len(x)
-            theta = self._theta(params, B)
-        return (x, theta, B) if self._triangle_lmom.applies(theta) else None
+            return one[0], one[1], 1
+        x, _ = self._prepare(X)
+        return x, self._theta(params, len(x)), len(x)
 
     def _theta(self, params, B: int) -> Array:
         """The parameters to evaluate with: :attr:`params`, or a population ``[B, n_params]``."""
@@ -890,9 +886,9 @@ class CompiledFIS:
         """Rule strengths [B, R] (or [R] for a single state)."""
         X = np.asarray(X, dtype=float)
         fast = self._fast(X, params)
-        if fast is not None:
-            x, theta, _ = fast
-            w = self._triangle_lmom.strengths(theta, x)[1]
+        out = None if fast is None else self._triangle_lmom.strengths(fast[1], fast[0])
+        if out is not None:
+            w = out[1]
             return w.reshape(-1, self.n_rules) if X.ndim == 2 else w.reshape(self.n_rules)
         one = self._one_state(X, params)
         if one is not None:
@@ -912,9 +908,10 @@ class CompiledFIS:
         """
         X = np.asarray(X, dtype=float)
         fast = self._fast(X, params)
-        if fast is not None:
-            x, theta, B = fast
-            y, f, M, w = self._triangle_lmom.evaluate(theta, x)
+        out = None if fast is None else self._triangle_lmom.evaluate(fast[1], fast[0])
+        if out is not None:
+            y, f, M, w = out
+            B = fast[2]
             return Evaluation(y.reshape(B, 1), w.reshape(B, -1), M.reshape(B, -1), f.reshape(B, 1))
         one = self._one_state(X, params)
         if one is not None:
@@ -931,10 +928,9 @@ class CompiledFIS:
         """Outputs [B, n_outputs] (or [n_outputs] for a single state); ``params`` as evaluate."""
         X = np.asarray(X, dtype=float)
         fast = self._fast(X, params)
-        if fast is not None:
-            x, theta, _ = fast
-            y = self._triangle_lmom.evaluate(theta, x)[0]
-            return y.reshape(1) if X.ndim == 1 else y.reshape(-1, 1)
+        out = None if fast is None else self._triangle_lmom.evaluate(fast[1], fast[0])
+        if out is not None:
+            return out[0].reshape(1) if X.ndim == 1 else out[0].reshape(-1, 1)
         one = self._one_state(X, params)
         if one is not None:
             x, theta = one
@@ -977,9 +973,10 @@ class CompiledFIS:
         """
         X = np.asarray(X, dtype=float)
         fast = self._fast(X, params)
-        if fast is not None:
-            x, theta, B = fast
-            y, f, dp, dx, M, w = self._triangle_lmom.gradient(theta, x)
+        out = None if fast is None else self._triangle_lmom.gradient(fast[1], fast[0])
+        if out is not None:
+            x, _, B = fast
+            y, f, dp, dx, M, w = out
             dx *= x == X  # not clipped
             return Gradient(
                 y.reshape(B, 1),

@@ -1,15 +1,15 @@
 """The engine's fast path for triangle labels, ``softmin``/``min`` and the LMOM defuzzifier.
 
-GARIC's family of rulebases (Berenji & Khedkar 1992): one output, every label a triangle with
-non-zero spreads, ``softmin`` or ``min`` conjunction, ``lmom`` defuzzifier, no hedges, no ``or``
-rules, one consequent a rule (rule weights allowed). For them :class:`CompiledFIS
-<fuzzyrl.fuzzy.compiled.CompiledFIS>` computes ``evaluate`` and ``gradient`` here, straight on the
-parameter vector: the same equations as the general path, written for this one family in fewer
-numpy calls (no per-family dispatch, no [B, n_out, ·] intermediates, the LMOM values of the
-rules from one product with the consequents' triangles). It serves one state ``x[n_inputs]``
-with one parameter vector, a batch ``X[B, n_inputs]`` with one vector, and a population
-``X[B, n_inputs]`` with one parameter row a state (``params=[B, n_params]``) alike: every array
-carries the leading axes of its arguments.
+GARIC's family of rulebases (Berenji & Khedkar 1992): one output, every label a triangle (the
+input labels with non-zero spreads), ``softmin`` or ``min`` conjunction, ``lmom`` defuzzifier, no
+hedges, no ``or`` rules, one consequent a rule (rule weights allowed). For them
+:class:`CompiledFIS <fuzzyrl.fuzzy.compiled.CompiledFIS>` computes ``evaluate``, ``gradient``,
+``strengths`` and calls here, straight on the parameter vector: the same equations as the
+general path, written for this one family in fewer numpy calls (no per-family dispatch, no
+[B, n_out, ·] intermediates, the LMOM values of the rules from one product with the consequents'
+triangles). It serves one state ``x[n_inputs]`` with one parameter vector, a batch
+``X[B, n_inputs]`` with one vector, and a population ``X[B, n_inputs]`` with one parameter row a
+state (``params=[B, n_params]``) alike: every array carries the leading axes of its arguments.
 
 Equations (with μ_t(x) = max(0, min((x − a)/(b − a), (c − x)/(c − b))) the triangles (a, b, c)):
 
@@ -44,8 +44,8 @@ _C2 = np.array([-0.5, 1.0, -0.5])
 class TriangleLMOM:
     """``evaluate`` and ``gradient`` of a compiled rulebase of GARIC's family (module docstring).
 
-    Built by :meth:`build` from the compiled structure; :meth:`applies` tells, for a parameter
-    vector or rows, whether every label has non-zero spreads (else the general path runs).
+    Built by :meth:`build` from the compiled structure. A call returns None where an input
+    label of the parameters has a zero spread (the general path computes it).
     """
 
     def __init__(self, fis: CompiledFIS):
@@ -68,6 +68,8 @@ class TriangleLMOM:
         self.rule_term[self.cterm, np.arange(fis.n_rules)] = 1.0
         self.default = out.default
         self.n_params = fis.params.size
+        self._theta: Array | None = None  # the parameters the cached views are of
+        self._cached: tuple[Array, ...] = ()
 
     @classmethod
     def build(cls, fis: CompiledFIS) -> TriangleLMOM | None:
@@ -87,21 +89,32 @@ class TriangleLMOM:
             return None
         return cls(fis)
 
-    @staticmethod
-    def applies(theta: Array) -> bool:
-        """Every triangle of ``theta`` ([n_params] or [B, n_params]) has a < b < c."""
-        T = theta.reshape(*theta.shape[:-1], -1, 3)
-        return bool((T[..., 1:] > T[..., :-1]).all())
+    def _views(self, theta: Array) -> tuple[Array, ...]:
+        """Views (the input labels [..., n_terms, 3], a and c of them, the consequents
+        [..., n_out_terms, 3]) into ``theta``: kept for the next call with the same array, whose
+        in-place updates they see."""
+        if theta is not self._theta:
+            lead = theta.shape[:-1]
+            T = theta[..., self.in_slice].reshape(*lead, -1, 3)
+            P_out = theta[..., self.out_slice].reshape(*lead, -1, 3)
+            self._cached = (T, T[..., 0], T[..., 2], P_out)
+            self._theta = theta
+        return self._cached
 
-    def _forward(self, theta: Array, x: Array) -> tuple[Array, ...]:
+    def _forward(self, theta: Array, x: Array) -> tuple[Array, ...] | None:
         """(x − a, c − x, b − a, 1/(b − a), 1/(c − b), μ, G, e, Σe, w before and after the rule
-        weights) of clipped inputs ``x[..., n_inputs]``."""
-        T = theta[..., self.in_slice].reshape(*theta.shape[:-1], -1, 3)
-        a, b, c = T[..., 0], T[..., 1], T[..., 2]
+        weights) of clipped inputs ``x[..., n_inputs]``; None when an input label of ``theta``
+        has a zero spread (the general path computes the call: the consequents' LMOM values
+        need no division and take any triangle)."""
+        T, a, c, _ = self._views(theta)
+        spreads = T[..., 1:] - T[..., :-1]  # b − a, c − b
+        if not spreads.min() > 0.0:
+            return None
+        inv = 1.0 / spreads
+        il, ir = inv[..., 0], inv[..., 1]
         xv = x[..., self.vars]
-        xa, cx, ba = xv - a, c - xv, b - a
-        il, ir = 1.0 / ba, 1.0 / (c - b)
-        me = np.ones((*np.broadcast_shapes(xa.shape, a.shape)[:-1], self.n_terms + 1))
+        xa, cx, ba = xv - a, c - xv, spreads[..., 0]
+        me = np.ones((*xa.shape[:-1], self.n_terms + 1))
         np.maximum(np.minimum(xa * il, cx * ir), 0.0, out=me[..., :-1])
         G = me[..., self.ant_idx]  # [..., R, S]; unused slots read 1, as the general path's
         if self.softmin:
@@ -117,45 +130,55 @@ class TriangleLMOM:
         return xa, cx, ba, il, ir, me[..., :-1], G, e, se, w_raw, w
 
     def _output(self, theta: Array, w: Array) -> tuple[Array, ...]:
-        """(F, fired, Σw (1 where none fired), z, ∂z/∂w) of the weighted strengths w [..., R]."""
-        P = theta[..., self.out_slice].reshape(*theta.shape[:-1], -1, 3)
-        MH = np.take(P, self.cterm, axis=-2) @ _MID_HALF  # [..., R, 2]
+        """(F, fired, Σw (1 where none fired), z, ∂z/∂w, whether all fired) of the weighted
+        strengths w [..., R]."""
+        MH = np.take(self._views(theta)[-1], self.cterm, axis=-2) @ _MID_HALF  # [..., R, 2]
         half = MH[..., 1]
         z = MH[..., 0] + w * half
-        S = w @ np.ones(w.shape[-1])
+        S = np.add.reduce(w, axis=-1)
+        num = np.add.reduce(w * z, axis=-1)
         fired = S > 0.0
+        if fired.all():
+            return num / S, fired, S, z, half, True
         S = np.where(fired, S, 1.0)
-        F = np.where(fired, np.einsum("...r,...r->...", w, z) / S, self.default)
-        return F, fired, S, z, half
+        return np.where(fired, num / S, self.default), fired, S, z, half, False
 
-    def strengths(self, theta: Array, x: Array) -> tuple[Array, Array]:
-        """(memberships [..., n_terms], weighted rule strengths [..., R]) of clipped inputs."""
+    def strengths(self, theta: Array, x: Array) -> tuple[Array, Array] | None:
+        """(memberships [..., n_terms], weighted rule strengths [..., R]) of clipped inputs
+        (None: a zero spread, see :meth:`_forward`)."""
         forward = self._forward(theta, x)
-        return forward[5], forward[-1]
+        return None if forward is None else (forward[5], forward[-1])
 
-    def evaluate(self, theta: Array, x: Array) -> tuple[Array, Array, Array, Array]:
+    def evaluate(self, theta: Array, x: Array) -> tuple[Array, Array, Array, Array] | None:
         """(F [...], fired [...], memberships [..., n_terms], strengths [..., R]) of clipped
-        inputs."""
-        mu, w = self.strengths(theta, x)
-        F, fired, *_ = self._output(theta, w)
-        return F, fired, mu, w
+        inputs (None: a zero spread)."""
+        features = self.strengths(theta, x)
+        if features is None:
+            return None
+        F, fired, *_ = self._output(theta, features[1])
+        return F, fired, *features
 
-    def gradient(self, theta: Array, x: Array) -> tuple[Array, ...]:
+    def gradient(self, theta: Array, x: Array) -> tuple[Array, ...] | None:
         """(F, fired, ∂F/∂params [..., n_params], ∂F/∂x [..., n_inputs] (clipped inputs: the
-        caller zeroes the clipped ones), memberships, strengths) of clipped inputs."""
-        xa, cx, ba, il, ir, mu, G, e, se, w_raw, w = self._forward(theta, x)
-        F, fired, S, z, half = self._output(theta, w)
+        caller zeroes the clipped ones), memberships, strengths) of clipped inputs (None: a
+        zero spread)."""
+        forward = self._forward(theta, x)
+        if forward is None:
+            return None
+        xa, cx, ba, il, ir, mu, G, e, se, w_raw, w = forward
+        F, fired, S, z, half, all_fired = self._output(theta, w)
         lead = w.shape[:-1]
         grad = np.zeros((*lead, self.n_params))
-        dF_dw = (z - F[..., None] + w * half) / S[..., None]
-        dF_dw *= fired[..., None]
+        S = S[..., None]
+        dF_dw = (z - F[..., None] + w * half) / S
+        if not all_fired:
+            dF_dw *= fired[..., None]
         if self.weights is not None:
             dF_dw *= self.weights
-        kw = w * (fired / S)[..., None]  # ∂F/∂z_r = w_r / Σ w
-        grad[..., self.out_slice] = (
-            (kw @ self.rule_term.T)[..., None] * _C1
-            + ((w * kw) @ self.rule_term.T)[..., None] * _C2
-        ).reshape(*lead, -1)
+        # consequents: ∂F/∂z_r = w_r / Σ w (0 where none fired: every w_r is 0 there)
+        w1 = w[..., None]
+        contrib = (w1 / S[..., None]) * (_C1 + w1 * _C2)  # [..., R, 3]
+        grad[..., self.out_slice] = (self.rule_term @ contrib).reshape(*lead, -1)
         if self.softmin:
             J = e * (1.0 - self.k * (G - w_raw[..., None])) * (dF_dw / se)[..., None]
         else:
@@ -165,9 +188,9 @@ class TriangleLMOM:
         xb = xa - ba
         gl = ((xa > 0.0) & (xb < 0.0)) * g * il  # ∂F/∂μ times the slope of the side x is on
         gr = ((xb >= 0.0) & (cx > 0.0)) * g * ir
+        gli, gri = gl * il, gr * ir
         dmu = grad[..., self.in_slice].reshape(*lead, -1, 3)
-        dmu[..., 0] = gl * il * xb
-        dmu[..., 1] = gr * ir * cx - gl * il * xa
-        dmu[..., 2] = gr * ir * xb
-        d_x = (gl - gr) @ self.term_input
-        return F, fired, grad, d_x, mu, w
+        dmu[..., 0] = gli * xb
+        dmu[..., 1] = gri * cx - gli * xa
+        dmu[..., 2] = gri * xb
+        return F, fired, grad, (gl - gr) @ self.term_input, mu, w
