@@ -282,8 +282,8 @@ class GARICRows:
             f = (X - self._mid) / self._half
         else:
             if features is None:
-                ev = self.fis.evaluate(X[0]) if self._own else self.fis.evaluate(X, self.params)
-                features = ev.memberships, ev.strengths
+                fis = self.fis
+                features = fis.features(X[0]) if self._own else fis.features(X, self.params)
             f = features[1] if kind == "strengths" else features[0]
         return np.concatenate([f, np.ones((len(X), 1))], axis=1)
 
@@ -390,7 +390,7 @@ class GARICRows:
     def update_asn(self, gain: Array, dF: Array) -> None:
         """One step ``Δp = rate · gain · ∂F/∂p`` of every row whose ``gain`` [B] is not 0, in
         centre/spread form for triangles, then the clip of the spreads."""
-        rows: Array | slice = np.flatnonzero(gain)
+        rows: Array | slice = np.flatnonzero(gain) if len(gain) > 1 else [0] * bool(gain[0])
         n = len(rows)
         if not n:
             return

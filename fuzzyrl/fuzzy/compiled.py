@@ -900,6 +900,17 @@ class CompiledFIS:
             w = w.dense()
         return w[0] if single else w
 
+    def features(self, X, params=None) -> tuple[Array, Array]:
+        """Memberships [B, n_terms] and rule strengths [B, R] of a batch (or of one state, as a
+        batch of one), without the outputs; ``params`` as in :meth:`evaluate`."""
+        X = np.asarray(X, dtype=float)
+        fast = self._fast(X, params)
+        out = None if fast is None else self._triangle_lmom.strengths(fast[1], fast[0])
+        if out is not None:
+            return out[0].reshape(fast[2], -1), out[1].reshape(fast[2], -1)
+        ev = self.evaluate(X, params)
+        return ev.memberships, ev.strengths
+
     def evaluate(self, X, params=None) -> Evaluation:
         """Outputs, rule strengths, memberships and the fired mask of a batch.
 

@@ -108,15 +108,15 @@ class TriangleLMOM:
         need no division and take any triangle)."""
         T, a, c, _ = self._views(theta)
         spreads = T[..., 1:] - T[..., :-1]  # b − a, c − b
-        if not spreads.min() > 0.0:
+        if not np.minimum.reduce(spreads, axis=None) > 0.0:
             return None
         inv = 1.0 / spreads
         il, ir = inv[..., 0], inv[..., 1]
-        xv = x[..., self.vars]
+        xv = x.take(self.vars, axis=-1)
         xa, cx, ba = xv - a, c - xv, spreads[..., 0]
         me = np.ones((*xa.shape[:-1], self.n_terms + 1))
         np.maximum(np.minimum(xa * il, cx * ir), 0.0, out=me[..., :-1])
-        G = me[..., self.ant_idx]  # [..., R, S]; unused slots read 1, as the general path's
+        G = me.take(self.ant_idx, axis=-1)  # [..., R, S]; unused slots read 1 (the general path)
         if self.softmin:
             e = np.exp(G * -self.k)
             if self.used is not None:
@@ -138,7 +138,7 @@ class TriangleLMOM:
         S = np.add.reduce(w, axis=-1)
         num = np.add.reduce(w * z, axis=-1)
         fired = S > 0.0
-        if fired.all():
+        if np.logical_and.reduce(fired, axis=None):
             return num / S, fired, S, z, half, True
         S = np.where(fired, S, 1.0)
         return np.where(fired, num / S, self.default), fired, S, z, half, False
@@ -169,15 +169,16 @@ class TriangleLMOM:
         F, fired, S, z, half, all_fired = self._output(theta, w)
         lead = w.shape[:-1]
         grad = np.zeros((*lead, self.n_params))
-        S = S[..., None]
-        dF_dw = (z - F[..., None] + w * half) / S
+        if lead:  # a batch: [B] → [B, 1] (one state: the scalars broadcast as they are)
+            S, F, fired = S[:, None], F[:, None], fired[:, None]
+        dF_dw = (z - F + w * half) / S
         if not all_fired:
-            dF_dw *= fired[..., None]
+            dF_dw *= fired
         if self.weights is not None:
             dF_dw *= self.weights
         # consequents: ∂F/∂z_r = w_r / Σ w (0 where none fired: every w_r is 0 there)
         w1 = w[..., None]
-        contrib = (w1 / S[..., None]) * (_C1 + w1 * _C2)  # [..., R, 3]
+        contrib = (w1 / (S[..., None] if lead else S)) * (_C1 + w1 * _C2)  # [..., R, 3]
         grad[..., self.out_slice] = (self.rule_term @ contrib).reshape(*lead, -1)
         if self.softmin:
             J = e * (1.0 - self.k * (G - w_raw[..., None])) * (dF_dw / se)[..., None]

@@ -59,6 +59,8 @@ def test_fast_path_equals_the_general_path(base, conjunction) -> None:
         for params in (None, P):  # shared parameters; one row a state (a population)
             _assert_same(fis.gradient(X, params=params), slow.gradient(X, params=params))
             _assert_same(fis.evaluate(X, params=params), slow.evaluate(X, params=params))
+            for got, want in zip(fis.features(X, params), slow.features(X, params), strict=True):
+                np.testing.assert_allclose(got, want, atol=TOL)
             np.testing.assert_allclose(fis(X, params=params), slow(X, params=params), atol=TOL)
         for x, p in zip(X[:40], P[:40], strict=True):  # one state, with its own parameters
             for params in (None, p, p[None]):
