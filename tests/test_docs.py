@@ -48,14 +48,7 @@ COMMAND_DOCS = ("docs/results.md", "README.md")
 #: owned by others (agents/*, train/*, fuzzy/compiled.py and the garic*, fql*, acfrl*,
 #: power_control*, prl* examples) when this test was written. Their owners replace each by the
 #: paper it summarises and delete its line here.
-EXPECTED_MISSING = frozenset(
-    {
-        "examples/garic_cartpole.yaml: spec/algorithms.md",
-        "examples/garic_cartpole.yaml: spec/experiments.md",
-        "fuzzyrl/agents/garic.py: spec/algorithms.md",
-        "fuzzyrl/agents/garic_q.py: spec/algorithms.md",
-    }
-)
+EXPECTED_MISSING: frozenset[str] = frozenset()
 
 _EDGE = "`'\"()[]<>,;:.!?*" + "\u2014"
 _METAVARIABLE = re.compile(r"[A-Z][A-Z0-9_]*")

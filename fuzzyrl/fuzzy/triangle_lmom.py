@@ -25,12 +25,9 @@ Equations (with μ_t(x) = max(0, min((x − a)/(b − a), (c − x)/(c − b))) 
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Any
 
 import numpy as np
-
-if TYPE_CHECKING:
-    from fuzzyrl.fuzzy.compiled import CompiledFIS
 
 Array = np.ndarray
 
@@ -48,7 +45,7 @@ class TriangleLMOM:
     label of the parameters has a zero spread (the general path computes it).
     """
 
-    def __init__(self, fis: CompiledFIS):
+    def __init__(self, fis: Any):  # a CompiledFIS (which imports this module)
         block, out = fis.blocks[0], fis.outputs[0]
         self.n_terms = fis.n_terms
         self.in_slice = block.param_slice
@@ -72,7 +69,7 @@ class TriangleLMOM:
         self._cached: tuple[Array, ...] = ()
 
     @classmethod
-    def build(cls, fis: CompiledFIS) -> TriangleLMOM | None:
+    def build(cls, fis: Any) -> TriangleLMOM | None:
         """The fast path of ``fis`` when its structure is of GARIC's family, else None."""
         if fis.n_outputs != 1 or len(fis.blocks) != 1 or fis.n_rules == 0:
             return None

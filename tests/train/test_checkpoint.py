@@ -19,7 +19,7 @@ from fuzzyrl.train.callbacks import CheckpointCallback
 from fuzzyrl.train.loop import learn
 
 CONFIG = GARICConfig(
-    observation=("x", "x_dot", "theta", "theta_dot"), aen_inputs="strengths", trace=0.8
+    observation=("x", "x_dot", "theta", "theta_dot"), aen_inputs="strengths", trace_decay=0.8
 )
 
 
