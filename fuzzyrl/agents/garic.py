@@ -467,7 +467,7 @@ class GARIC(RulebaseLearner):
         self.aen_a, self.aen_b, self.aen_c = other.aen_a, other.aen_b, other.aen_c
         self._bind()
 
-    def action(self, F: float) -> Array:
+    def _action(self, F: float) -> Array:
         """A force as the env receives it: clipped to the (one-dimensional) action box, in the
         space's dtype."""
         return np.array([min(max(F, self._lo), self._hi)], dtype=self.action_space.dtype)
@@ -478,7 +478,7 @@ class GARIC(RulebaseLearner):
 
     def act(self, obs: Any) -> Array:
         noise = np.array([self.rng.standard_normal()])
-        return self.action(float(self.rows.act(self.inputs(obs)[None], noise).F_applied[0]))
+        return self._action(float(self.rows.act(self.inputs(obs)[None], noise).F_applied[0]))
 
     def observe(
         self,
@@ -505,7 +505,7 @@ class GARIC(RulebaseLearner):
         if not deterministic:
             V = self.rows.critic(self.rows.aen_input(X, (ev.memberships, ev.strengths)))[1]
             F += float(self.rows.sigma(V)[0]) * float(self.rng.standard_normal())
-        return self.action(F)
+        return self._action(F)
 
     def episode_metrics(self) -> dict[str, float]:
         return self.rows.metrics(0)
