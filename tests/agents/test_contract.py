@@ -103,13 +103,15 @@ def test_every_registered_learner_declares_its_kind():
         assert isinstance(cls.multi_agent, bool) and isinstance(cls.uses_rulebase, bool)
 
 
-def test_the_random_learner_draws_from_its_own_generator_only():
+def test_the_random_learner_draws_from_its_own_generator_only(tmp_path):
     box = spaces.Box(-2.0, 3.0, (2,), np.float32)
     a, b = (RandomLearner(box, box, seed=7) for _ in range(2))
     xs = np.array([a.act(None) for _ in range(2000)])
     assert np.array_equal(xs, [b.act(None) for _ in range(2000)])
     assert xs.dtype == np.float32 and xs.min() >= -2.0 and xs.max() <= 3.0
     np.testing.assert_allclose(xs.mean(axis=0), 0.5, atol=0.1)
+    resumed = load_learner(a.save(tmp_path / "random.zip"))
+    assert np.array_equal([resumed.act(None) for _ in range(50)], [a.act(None) for _ in range(50)])
     lake = RandomLearner(spaces.Discrete(16), spaces.Discrete(4, start=1), seed=0)
     assert {lake.act(0) for _ in range(200)} == {1, 2, 3, 4}
     with pytest.raises(ValueError, match="bounded Box"):
