@@ -230,8 +230,6 @@ def _is_parallel_env(env: Any) -> bool:
 class _One:
     """A single learner as a batch of one (its hooks called with the row's values)."""
 
-    can_drop_rows = False
-
     def __init__(self, learner: Learner, envs: Any, learning: bool, deterministic: bool):
         self.learner = learner
         self.members = [learner]
@@ -439,13 +437,10 @@ class Loop:
             LoopState(m, envs.env(i), records[i], total_steps, total_episodes, now, int(t0[i]))
             for i, m in enumerate(self.members)
         ]
-        tqdm_bar = _progress_bar(
-            progress_bar,
-            total_steps,
-            None if total_episodes is None else B * total_episodes,
-            description,
-        )
-        bar = None if tqdm_bar is None else _Bar(tqdm_bar, total_steps is not None, now)
+        bar = None
+        if progress_bar:
+            episodes = None if total_episodes is None else B * total_episodes
+            bar = _Bar(total_steps, episodes, description, now)
         self.rewards = np.zeros_like(self.rewards)
         kept: dict[int, _Kept] = {}  # the finished members, as they finished
         finished = np.full(B, total_steps == 0 or total_episodes == 0)
@@ -570,7 +565,7 @@ class Loop:
                     live, started = live[rows], started[rows]
                     base = base[rows] - run_rewards[rows]  # the sums start again at zero
                     run_rewards = np.zeros_like(base)
-                    X_next = _take(X_next, rows)
+                    X_next = X_next[rows]  # (the rows of a population: an array)
                     ended = (np.cumsum(keep) - 1)[ended[keep[ended]]]  # as rows of the new batch
                     batch.batch = [self.members[i] for i in live]
                 if len(ended):
@@ -605,18 +600,11 @@ def _by_agent(agents: list[str] | None, returns: Array) -> dict[str, float]:
     return {} if agents is None else dict(zip(agents, returns.tolist(), strict=True))
 
 
-def _take(X: Any, rows: Array) -> Any:
-    return X[rows] if isinstance(X, np.ndarray) else [X[r] for r in rows]
-
-
 def _put(X: Any, rows: Array, values: Any) -> Any:
     """``X`` with rows ``rows`` replaced by ``values`` (a copy: the transition keeps its own)."""
     X = X.copy() if isinstance(X, np.ndarray) else list(X)
-    if isinstance(X, np.ndarray):
-        X[rows] = values
-    else:
-        for r, v in zip(rows, values, strict=True):
-            X[r] = v
+    for r, v in zip(rows, values, strict=True):
+        X[r] = v
     return X
 
 
@@ -651,29 +639,19 @@ def _member_callbacks(callback: Any, n: int) -> list[list[Callback]]:
     return [as_callbacks(callback)] * n
 
 
-def _progress_bar(
-    enabled: bool, total_steps: int | None, total_episodes: int | None, description: str | None
-) -> Any:
-    """A tqdm bar over ``total_steps`` steps, else over ``total_episodes`` episodes (None if
-    not ``enabled``)."""
-    if not enabled:
-        return None
-    from tqdm.auto import tqdm
-
-    if total_steps is not None:
-        return tqdm(total=total_steps, unit="step", desc=description, dynamic_ncols=True)
-    return tqdm(total=total_episodes, unit="ep", desc=description, dynamic_ncols=True)
-
-
 class _Bar:
-    """The progress bar's updates: steps counted in strides (tqdm's own cost stays negligible),
-    the last episodes' mean return and length, the steps so far and the speed at most ten times
-    a second."""
+    """A tqdm bar over the steps (else over the episodes): steps counted in strides (tqdm's own
+    cost stays negligible), the last episodes' mean return and length, the steps so far and the
+    speed at most ten times a second."""
 
     STRIDE = 500
 
-    def __init__(self, bar: Any, by_steps: bool, start: float):
-        self.bar, self.by_steps, self.start = bar, by_steps, start
+    def __init__(self, steps: int | None, episodes: int | None, label: str | None, start: float):
+        from tqdm.auto import tqdm
+
+        self.by_steps, self.start = steps is not None, start
+        total, unit = (steps, "step") if self.by_steps else (episodes, "ep")
+        self.bar = tqdm(total=total, unit=unit, desc=label, dynamic_ncols=True)
         self.pending = 0
         self.shown = start
 
