@@ -22,13 +22,18 @@ from typing import Any
 from fuzzyrl.agents.acfrl import ACFRL
 from fuzzyrl.agents.base import ConfigError, Learner, LearnerConfig, RulebaseLearner, SavedLearner
 from fuzzyrl.agents.coevolutionary_prl import CoevolutionaryPRLTeam
+from fuzzyrl.agents.distributed_q import DistributedQ
 from fuzzyrl.agents.fql import FQL, FQLPopulation
 from fuzzyrl.agents.garic import GARIC, GARICConfig
 from fuzzyrl.agents.garic_population import GARICPopulation
 from fuzzyrl.agents.garic_q import GARICQ, MultiGARICQ
+from fuzzyrl.agents.independent_q import IndependentQ
+from fuzzyrl.agents.jal import JAL
+from fuzzyrl.agents.minimax_q import MinimaxQ
 from fuzzyrl.agents.population import Population
 from fuzzyrl.agents.random_policy import RandomLearner
 from fuzzyrl.agents.tabular_q import QLambda, QLearning, Sarsa
+from fuzzyrl.agents.team_q import TeamQ
 from fuzzyrl.agents.tileworld_agents import MACFRLTeam
 
 #: registry name → agent class.
@@ -89,6 +94,11 @@ register_agent(QLearning)
 register_agent(Sarsa)
 register_agent(QLambda)
 register_agent(RandomLearner)
+register_agent(IndependentQ)
+register_agent(TeamQ)
+register_agent(DistributedQ)
+register_agent(JAL)
+register_agent(MinimaxQ)
 register_population(FQLPopulation)
 register_population(GARICPopulation)
 
