@@ -71,7 +71,7 @@ def _validate_arguments(parser: argparse.ArgumentParser) -> None:
         "files",
         nargs="+",
         metavar="FILE",
-        help="rulebase YAML files (a directory stands for the *.yaml files in it)",
+        help="rulebase or payoff-table YAML files (a directory stands for the *.yaml files in it)",
     )
 
 
@@ -84,27 +84,34 @@ def _expand(paths: Sequence[str]) -> Iterator[str]:
 
 
 @command(
-    "validate", "check rulebase files; exit 0 if all are valid, 2 otherwise", _validate_arguments
+    "validate",
+    "check rulebase (or payoff-table) files; exit 0 if all are valid, 2 otherwise",
+    _validate_arguments,
 )
 def validate(args: argparse.Namespace) -> int:
     """Load every file, print ``FILE: ok (...)`` or its problems; 2 if any file is not valid."""
+    from fuzzyrl.io.payoff_io import is_payoff_file, load_payoff_table
     from fuzzyrl.io.yaml_io import load_rulebase
 
     status = OK
     for path in _expand(args.files):
         try:
-            rb = load_rulebase(path)
+            if is_payoff_file(path):
+                table = load_payoff_table(path)
+                shape = "×".join(str(len(a)) for a in table.actions)
+                print(f"{path}: ok (payoff table: {len(table.players)} players, {shape} actions)")
+            else:
+                rb = load_rulebase(path)
+                print(
+                    f"{path}: ok ({len(rb.inputs)} inputs, {len(rb.outputs)} outputs, "
+                    f"{len(rb.rules)} rules)"
+                )
         except RulebaseError as err:
             _print_problems(err)
             status = BAD_INPUT
         except OSError as err:
             print(f"{path}: cannot read: {err.strerror or err}")
             status = BAD_INPUT
-        else:
-            print(
-                f"{path}: ok ({len(rb.inputs)} inputs, {len(rb.outputs)} outputs, "
-                f"{len(rb.rules)} rules)"
-            )
     return status
 
 

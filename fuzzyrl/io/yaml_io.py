@@ -313,14 +313,15 @@ class DocumentReader:
             return False
         for key in node if keys else ():
             if key not in keys:
-                line, col = node.lc.key(key)
-                self.problems.append(
-                    Problem(
-                        Location(self.name, line + 1, col + 1),
-                        f"unknown key {key!r} in {what}" + did_you_mean(str(key), keys),
-                    )
+                self.fail_key(
+                    node, key, f"unknown key {key!r} in {what}" + did_you_mean(str(key), keys)
                 )
         return True
+
+    def fail_key(self, node: CommentedMap, key: object, message: str) -> None:
+        """A problem located at the key ``key`` of the mapping ``node`` (not at its value)."""
+        line, col = node.lc.key(key)
+        self.problems.append(Problem(Location(self.name, line + 1, col + 1), message))
 
     def number(self, path: Path, value: object, what: str, broken: Path | None = None) -> float:
         if not _is_number(value):

@@ -41,6 +41,12 @@ every ``N`` training steps, ``M`` greedy steps continuing the same world, one ro
 testing; the summary line shows the last test's team reward per step). With ``n_episodes`` it
 evaluates on fresh episodes, as for a single agent.
 
+Matrix games: ``game_file`` names a payoff-table file (:mod:`fuzzyrl.io.payoff_io`, relative to
+the experiment file; e.g. ``examples/games/battle_of_the_sexes.yaml``), read and checked with the
+experiment, whose players, actions and payoffs are added to ``env_kwargs`` as plain lists (the
+arguments ``envs.matrix_game_v0`` takes), so the run folder's summary holds the table and
+``fuzzyrl evaluate`` rebuilds the same game. Its problems are located in the payoff file.
+
 Errors are collected and raised together as one :class:`~fuzzyrl.errors.RulebaseError`, each
 ``file:line:column: message`` with the nearest valid name for a misspelt key, agent or config
 field — exactly as for a bad rulebase (the CLI prints them and exits with status 2).
@@ -79,6 +85,7 @@ from ruamel.yaml.comments import CommentedMap
 
 from fuzzyrl.errors import Location, Problem, RulebaseError, did_you_mean
 from fuzzyrl.fuzzy.model import RuleBase
+from fuzzyrl.io.payoff_io import load_payoff_table
 from fuzzyrl.io.yaml_io import DocumentReader, dump_rulebase, read_document, type_name
 from fuzzyrl.train.loop import Loop, learn
 
@@ -88,6 +95,7 @@ EXPERIMENT_KEYS = (
     "description",
     "env",
     "env_kwargs",
+    "game_file",
     "agent",
     "rulebase",
     "operators",
@@ -261,6 +269,7 @@ def load_experiment(
         agent=str(doc.get("agent", "")),
     )
     _read_agent(chk, doc, exp)
+    _read_game_file(chk, doc, exp, Path(name).parent)
     _read_rulebase(chk, doc, exp, Path(name).parent)
     _read_budget(chk, doc, exp)
     _read_population(chk, doc, exp)
@@ -327,6 +336,26 @@ def _read_agent(chk: _Checker, doc: Any, exp: Experiment) -> None:
         chk.fail(("config",), str(err))
     else:
         exp.config = {k: list(v) if isinstance(v, list) else v for k, v in config.items()}
+
+
+def _read_game_file(chk: _Checker, doc: Any, exp: Experiment, here: Path) -> None:
+    """``game_file``: a payoff table whose arrays join ``env_kwargs`` (the module docstring)."""
+    if "game_file" not in doc:
+        return
+    value = doc["game_file"]
+    if not isinstance(value, str):
+        chk.fail(("game_file",), f"'game_file' must be a path string, got {type_name(value)}")
+        return
+    path = here / value
+    if not path.is_file():
+        chk.fail(("game_file",), f"no payoff table '{value}' next to the experiment file")
+        return
+    try:
+        table = load_payoff_table(path)
+    except RulebaseError as err:
+        chk.problems.extend(err.problems)
+        return
+    exp.env_kwargs.update(table.env_kwargs())
 
 
 def _read_rulebase(chk: _Checker, doc: Any, exp: Experiment, here: Path) -> None:
