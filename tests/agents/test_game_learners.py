@@ -1,0 +1,188 @@
+"""The learners of stochastic games on repeated matrix games, against known answers.
+
+Minimax-Q's policy and value on matching pennies and rock-paper-scissors (uniform, 0) and on a
+game with a pure saddle point; distributed Q and team Q with the convention on the climbing
+and penalty games' optima; JALs' expected values; exact resume of every learner.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+import pytest
+
+from envs import matrix_game_v0
+from fuzzyrl.agents import AGENTS, load_learner
+from fuzzyrl.agents.base import Learner
+from fuzzyrl.agents.distributed_q import DistributedQ
+from fuzzyrl.agents.independent_q import IndependentQ
+from fuzzyrl.agents.jal import JAL
+from fuzzyrl.agents.minimax_q import MinimaxQ, maximin
+from fuzzyrl.agents.tabular_q import QLearning
+from fuzzyrl.agents.team_q import TeamQ
+from fuzzyrl.train.experiment import agent_spaces
+from fuzzyrl.train.loop import learn
+
+GAME_LEARNERS = ("independent_q", "team_q", "distributed_q", "jal", "minimax_q")
+#: the optimal joint actions of the cooperative games (action indices of the two players).
+OPTIMA = {"climbing": {(0, 0)}, "penalty": {(0, 0), (2, 2)}}
+
+
+def trained(name: str, seed: int, steps: int, rounds: int = 50, **kwargs: Any) -> Learner:
+    """A learner ``name`` trained ``steps`` rounds (``game``/``payoffs`` for the env, the rest its
+    config)."""
+    env_kwargs = {k: kwargs.pop(k) for k in ("game", "payoffs") if k in kwargs}
+    env = matrix_game_v0.parallel_env(rounds=rounds, **env_kwargs)
+    cls = AGENTS[name]
+    learner = cls.build(*agent_spaces(env), seed, cls.config_class.from_dict(kwargs))
+    learn(learner, env, total_steps=steps, progress_bar=False)
+    return learner
+
+
+def greedy_joint(learner: Learner) -> tuple[int, ...]:
+    action = learner.predict({a: 0 for a in learner.action_space}, deterministic=True)
+    return tuple(int(action[a]) for a in learner.action_space)
+
+
+# -- minimax-Q -----------------------------------------------------------------------------------
+@pytest.mark.parametrize("game", ["matching_pennies", "rock_paper_scissors"])
+def test_minimax_q_plays_the_uniform_equilibrium_of_value_zero(game: str) -> None:
+    learner = trained("minimax_q", 0, 60, game=game, discount=0.0)
+    assert isinstance(learner, MinimaxQ)
+    for agent in learner.agents:
+        policy = learner.policy[agent][0]
+        assert np.abs(policy - 1.0 / len(policy)).max() < 0.02
+        assert abs(learner.V[agent][0]) < 0.02
+
+
+def test_minimax_q_finds_the_pure_saddle_point() -> None:
+    # the row player's payoffs: row 0's worst is 2, row 1's is 0; column 1 concedes at most 2
+    row = np.array([[3.0, 2.0], [1.0, 0.0]])
+    pi, v = maximin(row)
+    assert pi == pytest.approx([1.0, 0.0]) and v == pytest.approx(2.0)
+    learner = trained("minimax_q", 1, 40, payoffs=np.stack([row, -row]), discount=0.0)
+    assert learner.policy["player_0"][0] == pytest.approx([1.0, 0.0], abs=1e-9)
+    assert learner.policy["player_1"][0] == pytest.approx([0.0, 1.0], abs=1e-9)
+    assert learner.V["player_0"][0] == pytest.approx(2.0)
+    assert learner.V["player_1"][0] == pytest.approx(-2.0)
+
+
+def test_maximin_of_rock_paper_scissors_is_uniform() -> None:
+    pi, v = maximin([[0, -1, 1], [1, 0, -1], [-1, 1, 0]])
+    assert pi == pytest.approx([1 / 3] * 3) and v == pytest.approx(0.0, abs=1e-12)
+
+
+# -- the cooperative games -----------------------------------------------------------------------
+@pytest.mark.parametrize("game", ["climbing", "penalty"])
+def test_distributed_q_reaches_an_optimal_joint_action_in_every_seed(game: str) -> None:
+    for seed in range(5):
+        learner = trained("distributed_q", seed, 300, game=game, discount=0.0, epsilon=0.5)
+        assert isinstance(learner, DistributedQ)
+        assert greedy_joint(learner) in OPTIMA[game], seed
+
+
+@pytest.mark.parametrize("game", ["climbing", "penalty"])
+def test_team_q_with_the_convention_reaches_the_optimum(game: str) -> None:
+    for seed in range(3):
+        learner = trained(
+            "team_q",
+            seed,
+            300,
+            game=game,
+            discount=0.0,
+            epsilon=0.8,
+            learning_rate=1.0,  # Q(u) is u's payoff once u is played: equal optima tie exactly
+            tie_break="convention",
+        )
+        # the penalty game's two optima tie: the first in lexicographic order
+        assert greedy_joint(learner) == (0, 0), seed
+
+
+def test_team_q_without_a_convention_mis_coordinates_between_equal_optima() -> None:
+    learner = trained(
+        "team_q", 0, 300, game="penalty", discount=0.0, epsilon=0.8, learning_rate=1.0
+    )
+    assert isinstance(learner, TeamQ)
+    q = learner.Q[0].reshape(3, 3)
+    assert q[0, 0] == q[2, 2] == 10.0  # a tie
+    plays = {greedy_joint(learner) for _ in range(40)}
+    assert plays & {(0, 2), (2, 0)}  # each player picked its own optimum: the penalty k
+    assert plays <= {(0, 0), (2, 2), (0, 2), (2, 0)}
+
+
+def test_independent_q_learners_defect_in_the_prisoners_dilemma() -> None:
+    learner = trained("independent_q", 0, 300, game="prisoners_dilemma", discount=0.0)
+    assert isinstance(learner, IndependentQ)
+    assert all(isinstance(p, QLearning) and p.rng is learner.rng for p in learner.players.values())
+    assert greedy_joint(learner) == (1, 1)  # defecting dominates
+
+
+def test_jal_expected_values_weigh_the_joint_q_by_the_others_counts() -> None:
+    env = matrix_game_v0.parallel_env(game="climbing")
+    learner = JAL.build(*agent_spaces(env), 0)
+    assert isinstance(learner, JAL)
+    table = matrix_game_v0.builtin_game("climbing").payoffs[0]
+    learner.Q["player_0"][0] = learner.Q["player_1"][0] = table
+    learner.counts["player_0"][0] = [1.0, 1.0, 2.0]  # player_0 played c twice as often
+    learner.counts["player_1"][0] = [3.0, 0.0, 1.0]
+    assert learner.expected_values(0, 0) == pytest.approx(table @ [0.75, 0.0, 0.25])
+    assert learner.expected_values(1, 0) == pytest.approx([0.25, 0.25, 0.5] @ table)
+
+
+def test_jal_updates_its_q_and_its_counts() -> None:
+    learner = trained("jal", 0, 200, game="climbing", discount=0.0, learning_rate=1.0)
+    assert isinstance(learner, JAL)
+    counts = learner.counts["player_0"][0]
+    assert counts.sum() == pytest.approx(200 + 3 * learner.config.prior_count)
+    table = matrix_game_v0.builtin_game("climbing").payoffs[0]
+    seen = learner.Q["player_0"][0] != 0.0
+    assert learner.Q["player_0"][0][seen] == pytest.approx(table[seen])  # α = 1: the last payoff
+
+
+# -- the contract --------------------------------------------------------------------------------
+def play(learner: Learner, env: Any, steps: int) -> list[dict[str, int]]:
+    """``steps`` rounds of learning, by hand (no loop: the env holds no randomness)."""
+    actions = []
+    obs, info = env.reset()
+    learner.on_episode_start(obs, info)
+    for _ in range(steps):
+        action = learner.act(obs)
+        next_obs, rewards, terminations, truncations, infos = env.step(action)
+        learner.observe(obs, action, rewards, next_obs, terminations, truncations, infos)
+        actions.append(action)
+        obs = next_obs
+    return actions
+
+
+@pytest.mark.parametrize("name", GAME_LEARNERS)
+def test_save_and_load_resume_exactly(name: str, tmp_path) -> None:
+    game = "matching_pennies" if name == "minimax_q" else "climbing"
+    env = matrix_game_v0.parallel_env(game=game, rounds=1000)
+    cls = AGENTS[name]
+    config = cls.config_class.from_dict({"exploration_decay": 0.5})
+    learner = cls.build(*agent_spaces(env), 3, config)
+    play(learner, env, 30)
+    learner.on_episode_end(*({a: v for a in env.possible_agents} for v in (False, True)), {})
+    learner.save(tmp_path / "agent.zip")
+    loaded = load_learner(tmp_path / "agent.zip")
+    assert type(loaded) is cls
+    first = play(learner, matrix_game_v0.parallel_env(game=game, rounds=1000), 30)
+    again = play(loaded, matrix_game_v0.parallel_env(game=game, rounds=1000), 30)
+    assert first == again
+    for key, value in learner._arrays().items():
+        np.testing.assert_array_equal(loaded._arrays()[key], value)
+    assert loaded._scalars() == learner._scalars()
+
+
+def test_the_learners_refuse_what_they_cannot_play() -> None:
+    env = matrix_game_v0.parallel_env(payoffs=np.zeros((3, 2, 2, 2)))
+    with pytest.raises(ValueError, match="two-player"):
+        MinimaxQ.build(*agent_spaces(env), 0)
+    two = matrix_game_v0.parallel_env(game="climbing")
+    with pytest.raises(ValueError, match="explores ε-greedily only"):
+        DistributedQ.build(
+            *agent_spaces(two), 0, DistributedQ.config_class(exploration="boltzmann")
+        )
+    with pytest.raises(ValueError, match="unknown tie_break"):
+        TeamQ.build(*agent_spaces(two), 0, TeamQ.config_class(tie_break="first"))
