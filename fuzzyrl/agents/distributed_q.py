@@ -88,13 +88,5 @@ class DistributedQ(GameLearner):
                 if target > best:
                     self.pi[agent][x] = u
 
-    def _arrays(self) -> dict[str, Array]:
-        return {
-            **{f"q_{a}": self.q[a] for a in self.agents},
-            **{f"pi_{a}": self.pi[a] for a in self.agents},
-        }
-
-    def _set_arrays(self, arrays: Any) -> None:
-        for a in self.agents:
-            self.q[a][:] = arrays[f"q_{a}"]
-            self.pi[a][:] = arrays[f"pi_{a}"]
+    def tables(self) -> dict[str, dict[str, Array]]:
+        return {"q": self.q, "pi": self.pi}

@@ -100,13 +100,5 @@ class JAL(GameLearner):
         for agent, a in zip(self.agents, u, strict=True):
             self.counts[agent][x, a] += 1.0
 
-    def _arrays(self) -> dict[str, Array]:
-        return {
-            **{f"Q_{a}": self.Q[a] for a in self.agents},
-            **{f"counts_{a}": self.counts[a] for a in self.agents},
-        }
-
-    def _set_arrays(self, arrays: Any) -> None:
-        for a in self.agents:
-            self.Q[a][:] = arrays[f"Q_{a}"]
-            self.counts[a][:] = arrays[f"counts_{a}"]
+    def tables(self) -> dict[str, dict[str, Array]]:
+        return {"Q": self.Q, "counts": self.counts}

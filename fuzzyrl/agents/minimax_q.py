@@ -128,17 +128,8 @@ class MinimaxQ(GameLearner):
             self.policy[agent][x], self.V[agent][x] = maximin(Q[x])
         self.alpha *= self.config.learning_rate_decay
 
-    def _arrays(self) -> dict[str, Array]:
-        out = {}
-        for a in self.agents:
-            out |= {f"Q_{a}": self.Q[a], f"policy_{a}": self.policy[a], f"V_{a}": self.V[a]}
-        return out
-
-    def _set_arrays(self, arrays: Any) -> None:
-        for a in self.agents:
-            self.Q[a][:] = arrays[f"Q_{a}"]
-            self.policy[a][:] = arrays[f"policy_{a}"]
-            self.V[a][:] = arrays[f"V_{a}"]
+    def tables(self) -> dict[str, dict[str, Array]]:
+        return {"Q": self.Q, "policy": self.policy, "V": self.V}
 
     def _scalars(self) -> dict[str, Any]:
         return {**super()._scalars(), "learning_rate": self.alpha}

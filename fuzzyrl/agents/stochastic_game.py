@@ -136,6 +136,20 @@ class GameLearner(Learner):
     def on_episode_end(self, terminated: Any, truncated: Any, info: dict[str, Any]) -> None:
         self.explorer.end_episode()
 
+    # -- persistence ----------------------------------------------------------------------------
+    def tables(self) -> dict[str, dict[str, Array]]:
+        """The learned tables, ``{kind: {owner: array}}`` (an owner is a player, or ``"team"``);
+        saved as ``<kind>_<owner>`` and restored in place."""
+        return {}
+
+    def _arrays(self) -> dict[str, Array]:
+        return {f"{k}_{o}": t for k, owned in self.tables().items() for o, t in owned.items()}
+
+    def _set_arrays(self, arrays: Any) -> None:
+        for kind, owned in self.tables().items():
+            for owner, table in owned.items():
+                table[...] = arrays[f"{kind}_{owner}"]
+
     def _scalars(self) -> dict[str, Any]:
         return {"exploration": self.explorer.level}
 

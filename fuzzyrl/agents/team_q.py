@@ -92,8 +92,5 @@ class TeamQ(GameLearner):
         target = r + self.bootstrap(terminated) * self.Q[x2].max()
         self.Q[x, u] += self.config.learning_rate * (target - self.Q[x, u])
 
-    def _arrays(self) -> dict[str, Array]:
-        return {"Q": self.Q}
-
-    def _set_arrays(self, arrays: Any) -> None:
-        self.Q[:] = arrays["Q"]
+    def tables(self) -> dict[str, dict[str, Array]]:
+        return {"Q": {"team": self.Q}}
