@@ -57,7 +57,11 @@ def learner_step_us(name: str, game: str, steps: int, repeats: int) -> float:
 def loop_round_us(name: str, game: str, steps: int, repeats: int) -> float:
     env = matrix_game_v0.parallel_env(game=game, rounds=steps)
     learner = AGENTS[name].build(*agent_spaces(env), 0)
-    return best_of(lambda: learn(learner, env, total_steps=steps), repeats) / steps * 1e6
+    return (
+        best_of(lambda: learn(learner, env, total_steps=steps, progress_bar=False), repeats)
+        / steps
+        * 1e6
+    )
 
 
 def lp_us(steps: int, repeats: int) -> tuple[float, float]:

@@ -86,6 +86,9 @@ class GameLearner(Learner):
         self.n_states = states.pop()
         self.n_actions = tuple(int(action_space[a].n) for a in self.agents)
         self.n_joint = int(np.prod(self.n_actions))
+        #: ``joint_actions[k]``: the joint action of index k (one action a player)
+        self.joint_actions = np.array(list(np.ndindex(*self.n_actions)), dtype=np.intp)
+        self._strides = [int(np.prod(self.n_actions[i + 1 :])) for i in range(len(self.agents))]
         super().__init__(observation_space, action_space, seed=seed, config=config)
 
     def _setup(self) -> None:
@@ -101,7 +104,7 @@ class GameLearner(Learner):
 
     def joint_index(self, actions: dict[str, Any]) -> int:
         """The index of the joint action (C order: the lexicographic order of the tuples)."""
-        return int(np.ravel_multi_index(self.joint(actions), self.n_actions))
+        return sum(u * stride for u, stride in zip(self.joint(actions), self._strides, strict=True))
 
     def bootstrap(self, terminated: dict[str, bool], agent: str | None = None) -> float:
         """γ, or 0 where the episode terminated (Gymnasium's semantics: nothing follows a

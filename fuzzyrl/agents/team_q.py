@@ -75,7 +75,7 @@ class TeamQ(GameLearner):
             best = int(maxima[0])  # the first maximum: the lexicographic order
         else:
             best = int(maxima[self.rng.integers(len(maxima))])
-        return int(np.unravel_index(best, self.n_actions)[i])
+        return int(self.joint_actions[best, i])
 
     def observe(
         self,
@@ -88,7 +88,7 @@ class TeamQ(GameLearner):
         info: dict[str, Any],
     ) -> None:
         x, x2, u = self.state(obs), self.state(next_obs), self.joint_index(action)
-        r = float(np.mean([reward[a] for a in self.agents]))
+        r = sum(float(reward[a]) for a in self.agents) / len(self.agents)
         target = r + self.bootstrap(terminated) * self.Q[x2].max()
         self.Q[x, u] += self.config.learning_rate * (target - self.Q[x, u])
 
