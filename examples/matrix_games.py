@@ -23,7 +23,8 @@ an episode; α = 0.1 for the Q-learners; minimax-Q keeps Littman's ε = 0.2 and 
 Writes to ``--out``:
 
 * ``results.json`` — ``optimal_joint_action_fraction`` {game: {learner: fraction of seeds}}
-  (``team_q_convention`` beside the four of the issue) and ``minimax_policy_error`` {game:
+  (``team_q_convention`` and ``team_q_alpha1`` — random tie-break, α = 1 — beside the four of
+  the issue) and ``minimax_policy_error`` {game:
   max |policy − equilibrium|}, plus ``minimax_value_error`` {game: max |V|} and the settings;
 * ``results.md`` — the table; ``joint_actions.png`` — the joint actions' frequencies over the
   training rounds (the mean over seeds, in windows of ``--window`` rounds)::
@@ -56,6 +57,8 @@ LEARNERS: dict[str, tuple[str, dict[str, Any]]] = {
     "independent_q": ("independent_q", _EPSILON),
     "team_q": ("team_q", _EPSILON),
     "team_q_convention": ("team_q", {**_EPSILON, "tie_break": "convention"}),
+    # α = 1: Q(u) is u's last payoff, so the penalty game's two optima tie exactly
+    "team_q_alpha1": ("team_q", {**_EPSILON, "learning_rate": 1.0}),
     "distributed_q": ("distributed_q", {"epsilon": 0.5, "exploration_decay": 0.98}),
     "jal": (
         "jal",
