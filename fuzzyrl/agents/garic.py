@@ -188,7 +188,7 @@ class GARICConfig(LearnerConfig):
             raise ValueError(f"hidden must be at least 1, got {self.hidden}")
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass
 class GARICStep:
     """What B GARIC learners computed in one step, a row each (:meth:`GARICRows.act`)."""
 
@@ -285,12 +285,21 @@ class GARICRows:
                 fis = self.fis
                 features = fis.features(X[0]) if self._own else fis.features(X, self.params)
             f = features[1] if kind == "strengths" else features[0]
-        return np.concatenate([f, np.ones((len(X), 1))], axis=1)
+        U = np.empty((len(X), f.shape[1] + 1))
+        U[:, :-1] = f
+        U[:, -1] = 1.0
+        return U
 
     def critic(self, U: Array) -> tuple[Array, Array]:
         """The AEN's hidden units y [B, hidden] and value v [B] of inputs ``U``."""
-        Y = 1.0 / (1.0 + np.exp(-(self.aen_a @ U[:, :, None])[:, :, 0]))
-        return Y, np.add.reduce(self.aen_b * U, axis=1) + np.add.reduce(self.aen_c * Y, axis=1)
+        Y = (self.aen_a @ U[:, :, None])[:, :, 0]
+        np.negative(Y, out=Y)  # 1 / (1 + e^{−a u}), in place
+        np.exp(Y, out=Y)
+        Y += 1.0
+        np.divide(1.0, Y, out=Y)
+        V = np.add.reduce(self.aen_b * U, axis=1)
+        V += np.add.reduce(self.aen_c * Y, axis=1)
+        return Y, V
 
     def sigma(self, V: Array) -> Array:
         """The SAM's σ [B]: of the last r̂ (the paper's, r̂ clipped to [−1, 1]) or of the AEN's
@@ -335,7 +344,9 @@ class GARICRows:
         if not cfg.use_aen:
             return r
         V1 = self.critic(self.aen_input(X_next))[1]
-        r_hat = np.where(terminated, r - step.v, r + cfg.discount * V1 - step.v)
+        r_hat = r + cfg.discount * V1 - step.v
+        if np.logical_or.reduce(terminated):  # nothing bootstrapped from a terminal state
+            r_hat = np.where(terminated, r - step.v, r_hat)
         U, Y = step.u, step.y
         es = [U, Y, (Y * (1.0 - Y) * np.sign(self.aen_c))[:, :, None] * U[:, None, :]]
         if cfg.critic_trace_decay > 0.0:
@@ -403,7 +414,7 @@ class GARICRows:
             perm, rate = mirror
             step = (dF.reshape(n, -1, 3) @ _CENTRE_SPREAD) * (gain[:, None, None] * rate)
             step = step.reshape(n, -1)
-            self.params[rows] += 0.5 * (step - step[:, perm])
+            self.params[rows] += 0.5 * (step - step.take(perm, axis=1))
         for group in self._groups:
             sl = group.slice
             if group.triangles:

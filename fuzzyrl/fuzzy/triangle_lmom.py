@@ -36,6 +36,8 @@ _MID_HALF = np.array([[0.5, -0.5], [0.0, 1.0], [0.5, -0.5]])
 #: ∂z/∂(a, b, c) = _C1 + w _C2
 _C1 = np.array([0.5, 0.0, 0.5])
 _C2 = np.array([-0.5, 1.0, -0.5])
+#: 0 as a 0-d array: numpy compares small arrays with it faster than with a Python scalar
+_ZERO = np.zeros(())
 
 
 class TriangleLMOM:
@@ -67,6 +69,8 @@ class TriangleLMOM:
         self.n_params = fis.params.size
         self._theta: Array | None = None  # the parameters the cached views are of
         self._cached: tuple[Array, ...] = ()
+        self._key: bytes | None = None  # the values the parameter-only quantities are of
+        self._prepared: tuple[Array, ...] | None = None
 
     @classmethod
     def build(cls, fis: Any) -> TriangleLMOM | None:
@@ -98,20 +102,48 @@ class TriangleLMOM:
             self._theta = theta
         return self._cached
 
-    def _forward(self, theta: Array, x: Array) -> tuple[Array, ...] | None:
-        """(x − a, c − x, b − a, 1/(b − a), 1/(c − b), μ, G, e, Σe, w before and after the rule
-        weights) of clipped inputs ``x[..., n_inputs]``; None when an input label of ``theta``
-        has a zero spread (the general path computes the call: the consequents' LMOM values
-        need no division and take any triangle)."""
-        T, a, c, _ = self._views(theta)
-        spreads = T[..., 1:] - T[..., :-1]  # b − a, c − b
-        if not np.minimum.reduce(spreads, axis=None) > 0.0:
+    def _prepare(self, theta: Array) -> tuple[Array, ...] | None:
+        """The parameter-only quantities of ``theta`` (a and c of the input labels, b − a,
+        1/(b − a), 1/(c − b), and the consequents' LMOM constants ½(a + c) and slopes
+        b − ½(a + c) of every rule); None when an input label has a zero spread.
+
+        Kept for the next call with the same array and values: learners update the parameters
+        in place between calls, so the key is a copy of their bytes (one memcpy and compare,
+        cheaper than the quantities) — the gradient at a state and the features at the next
+        one share them."""
+        key = theta.tobytes()
+        if theta is not self._theta or key != self._key:
+            T, a, c, P_out = self._views(theta)
+            spreads = T[..., 1:] - T[..., :-1]  # b − a, c − b
+            self._prepared = None
+            if np.minimum.reduce(spreads, axis=None) > 0.0:
+                inv = 1.0 / spreads
+                MH = np.take(P_out, self.cterm, axis=-2) @ _MID_HALF  # [..., R, 2]
+                self._prepared = (
+                    a,
+                    c,
+                    spreads[..., 0],
+                    inv[..., 0],
+                    inv[..., 1],
+                    MH[..., 0],
+                    MH[..., 1],
+                )
+            self._key = key
+        return self._prepared
+
+    def _forward(self, theta: Array, x: Array) -> tuple[Any, ...] | None:
+        """(the parameter-only quantities of ``theta`` (:meth:`_prepare`), x − a, c − x, μ, G,
+        e, Σe, w before and after the rule weights) of clipped inputs ``x[..., n_inputs]``; None
+        when an input label of ``theta`` has a zero spread (the general path computes the call:
+        the consequents' LMOM values need no division and take any triangle)."""
+        prepared = self._prepare(theta)
+        if prepared is None:
             return None
-        inv = 1.0 / spreads
-        il, ir = inv[..., 0], inv[..., 1]
+        a, c, _, il, ir, _, _ = prepared
         xv = x.take(self.vars, axis=-1)
-        xa, cx, ba = xv - a, c - xv, spreads[..., 0]
-        me = np.ones((*xa.shape[:-1], self.n_terms + 1))
+        xa, cx = xv - a, c - xv
+        me = np.empty((*xa.shape[:-1], self.n_terms + 1))
+        me[..., -1] = 1.0
         np.maximum(np.minimum(xa * il, cx * ir), 0.0, out=me[..., :-1])
         G = me.take(self.ant_idx, axis=-1)  # [..., R, S]; unused slots read 1 (the general path)
         if self.softmin:
@@ -124,14 +156,13 @@ class TriangleLMOM:
             e = se = None
             w_raw = G.min(axis=-1)
         w = w_raw if self.weights is None else w_raw * self.weights
-        return xa, cx, ba, il, ir, me[..., :-1], G, e, se, w_raw, w
+        return prepared, xa, cx, me[..., :-1], G, e, se, w_raw, w
 
-    def _output(self, theta: Array, w: Array) -> tuple[Array, ...]:
+    def _output(self, prepared: tuple[Array, ...], w: Array) -> tuple[Array, ...]:
         """(F, fired, Σw (1 where none fired), z, ∂z/∂w, whether all fired) of the weighted
-        strengths w [..., R]."""
-        MH = np.take(self._views(theta)[-1], self.cterm, axis=-2) @ _MID_HALF  # [..., R, 2]
-        half = MH[..., 1]
-        z = MH[..., 0] + w * half
+        strengths w [..., R] (``prepared``: the consequents' LMOM constants and slopes)."""
+        mid, half = prepared[5:]
+        z = mid + w * half
         S = np.add.reduce(w, axis=-1)
         num = np.add.reduce(w * z, axis=-1)
         fired = S > 0.0
@@ -144,16 +175,16 @@ class TriangleLMOM:
         """(memberships [..., n_terms], weighted rule strengths [..., R]) of clipped inputs
         (None: a zero spread, see :meth:`_forward`)."""
         forward = self._forward(theta, x)
-        return None if forward is None else (forward[5], forward[-1])
+        return None if forward is None else (forward[3], forward[-1])
 
     def evaluate(self, theta: Array, x: Array) -> tuple[Array, Array, Array, Array] | None:
         """(F [...], fired [...], memberships [..., n_terms], strengths [..., R]) of clipped
         inputs (None: a zero spread)."""
-        features = self.strengths(theta, x)
-        if features is None:
+        forward = self._forward(theta, x)
+        if forward is None:
             return None
-        F, fired, *_ = self._output(theta, features[1])
-        return F, fired, *features
+        F, fired, *_ = self._output(forward[0], forward[-1])
+        return F, fired, forward[3], forward[-1]
 
     def gradient(self, theta: Array, x: Array) -> tuple[Array, ...] | None:
         """(F, fired, ∂F/∂params [..., n_params], ∂F/∂x [..., n_inputs] (clipped inputs: the
@@ -162,20 +193,21 @@ class TriangleLMOM:
         forward = self._forward(theta, x)
         if forward is None:
             return None
-        xa, cx, ba, il, ir, mu, G, e, se, w_raw, w = forward
-        F, fired, S, z, half, all_fired = self._output(theta, w)
+        prepared, xa, cx, mu, G, e, se, w_raw, w = forward
+        _, _, ba, il, ir, _, _ = prepared
+        F, fired, S, z, half, all_fired = self._output(prepared, w)
         lead = w.shape[:-1]
-        grad = np.zeros((*lead, self.n_params))
-        if lead:  # a batch: [B] → [B, 1] (one state: the scalars broadcast as they are)
-            S, F, fired = S[:, None], F[:, None], fired[:, None]
-        dF_dw = (z - F + w * half) / S
+        grad = np.empty((*lead, self.n_params))  # every parameter an input or output label's
+        # [...] → [..., 1]: arrays also for one state (numpy's scalars cost more than the ops)
+        S1, F1 = S[..., None], F[..., None]
+        dF_dw = (z - F1 + w * half) / S1
         if not all_fired:
-            dF_dw *= fired
+            dF_dw *= fired[..., None]
         if self.weights is not None:
             dF_dw *= self.weights
         # consequents: ∂F/∂z_r = w_r / Σ w (0 where none fired: every w_r is 0 there)
         w1 = w[..., None]
-        contrib = (w1 / (S[..., None] if lead else S)) * (_C1 + w1 * _C2)  # [..., R, 3]
+        contrib = (w1 / S1[..., None]) * (_C1 + w1 * _C2)  # [..., R, 3]
         grad[..., self.out_slice] = (self.rule_term @ contrib).reshape(*lead, -1)
         if self.softmin:
             J = e * (1.0 - self.k * (G - w_raw[..., None])) * (dF_dw / se)[..., None]
@@ -184,8 +216,8 @@ class TriangleLMOM:
             np.put_along_axis(J, G.argmin(axis=-1)[..., None], dF_dw[..., None], axis=-1)
         g = J.reshape(*lead, -1) @ self.scatter  # ∂F/∂μ_t [..., n_terms]
         xb = xa - ba
-        gl = ((xa > 0.0) & (xb < 0.0)) * g * il  # ∂F/∂μ times the slope of the side x is on
-        gr = ((xb >= 0.0) & (cx > 0.0)) * g * ir
+        gl = ((xa > _ZERO) & (xb < _ZERO)) * g * il  # ∂F/∂μ times the slope of x's side
+        gr = ((xb >= _ZERO) & (cx > _ZERO)) * g * ir
         gli, gri = gl * il, gr * ir
         dmu = grad[..., self.in_slice].reshape(*lead, -1, 3)
         dmu[..., 0] = gli * xb
