@@ -240,7 +240,8 @@ class GARICRows:
         self.r_hat = np.zeros(B)  #: the last step's r̂ [B]
         self.s = np.zeros(B)
         self.decay = np.ones(B)  # sigma_decay^(steps balanced in the row's trial)
-        self.prev_v = np.full(B, np.nan)  # v and F' of the previous step (nan: none in the trial)
+        #: v and F' of the previous step, for dv_dF="sign" (nan: none in the trial)
+        self.prev_v = np.full(B, np.nan)
         self.prev_F = np.full(B, np.nan)
         self.trace = np.zeros(self.params.shape)
         self.aen_traces = (np.zeros(aen_b.shape), np.zeros(aen_c.shape), np.zeros(aen_a.shape))
@@ -305,7 +306,7 @@ class GARICRows:
         """The SAM's σ [B]: of the last r̂ (the paper's, r̂ clipped to [−1, 1]) or of the AEN's
         prediction ``V`` (SRV)."""
         cfg = self.config
-        scale = cfg.sigma_scale * self.decay
+        scale = cfg.sigma_scale * self.decay if cfg.sigma_decay != 1.0 else cfg.sigma_scale
         if cfg.sam_sigma == "value":
             return scale * np.minimum(np.maximum(-V, 0.0), 1.0)
         return scale * np.exp(-np.minimum(np.maximum(self.r_hat, -1.0), 1.0))
@@ -331,7 +332,8 @@ class GARICRows:
         r_hat = self.reinforce(step, failure, terminated, X_next)
         self.learn_asn(r_hat, step.s, step.sigma, step.dF, step.v, step.F_applied)
         self.r_hat = r_hat
-        self.decay *= self.config.sigma_decay
+        if self.config.sigma_decay != 1.0:
+            self.decay *= self.config.sigma_decay
         self.stats[0] += 1.0
         self.stats[1] += r_hat
         self.stats[2] += step.sigma
@@ -374,14 +376,14 @@ class GARICRows:
             direction = s
         else:  # 0 on the first step of a trial (nan → 0)
             direction = s * np.nan_to_num(np.sign((v - self.prev_v) * (F - self.prev_F)))
+            self.prev_v[:] = v
+            self.prev_F[:] = F
         if cfg.trace_decay > 0.0:
             self.trace *= cfg.trace_decay
             self.trace += ((1.0 - cfg.trace_decay) * direction)[:, None] * dF
             self.update_asn(r_hat, self.trace)
         else:
             self.update_asn(r_hat * direction, dF)
-        self.prev_v[:] = v
-        self.prev_F[:] = F
 
     def _mirror_tying(self) -> tuple[Array, Array] | None:
         """Mirror tying's (permutation, rate), None without tying [ours].

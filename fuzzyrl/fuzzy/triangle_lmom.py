@@ -36,8 +36,9 @@ _MID_HALF = np.array([[0.5, -0.5], [0.0, 1.0], [0.5, -0.5]])
 #: ∂z/∂(a, b, c) = _C1 + w _C2
 _C1 = np.array([0.5, 0.0, 0.5])
 _C2 = np.array([-0.5, 1.0, -0.5])
-#: 0 as a 0-d array: numpy compares small arrays with it faster than with a Python scalar
-_ZERO = np.zeros(())
+#: 0 and 1 as 0-d arrays: numpy combines small arrays with them faster than with Python or
+#: numpy scalars (or [1]-arrays, which it broadcasts)
+_ZERO, _ONE = np.zeros(()), np.ones(())
 
 
 class TriangleLMOM:
@@ -58,7 +59,8 @@ class TriangleLMOM:
         self.used = None if fis._full_slots else fis.used.astype(float)
         self.weights = fis.weights if fis._weighted else None
         self.softmin = fis.conjunction == "softmin"
-        self.k = fis.softmin_k
+        self.k = np.array(fis.softmin_k)  # 0-d (see _ZERO)
+        self.neg_k = -self.k
         self.scatter = fis._scatter  # [R*S, n_terms]: slot → its term
         self.term_input = fis._term_input  # [n_terms, n_inputs]: term → its input
         self.cterm = np.empty(fis.n_rules, dtype=np.intp)  # consequent term of each rule
@@ -144,10 +146,10 @@ class TriangleLMOM:
         xa, cx = xv - a, c - xv
         me = np.empty((*xa.shape[:-1], self.n_terms + 1))
         me[..., -1] = 1.0
-        np.maximum(np.minimum(xa * il, cx * ir), 0.0, out=me[..., :-1])
+        np.maximum(np.minimum(xa * il, cx * ir), _ZERO, out=me[..., :-1])
         G = me.take(self.ant_idx, axis=-1)  # [..., R, S]; unused slots read 1 (the general path)
         if self.softmin:
-            e = np.exp(G * -self.k)
+            e = np.exp(G * self.neg_k)
             if self.used is not None:
                 e *= self.used
             se = np.add.reduce(e, axis=-1)
@@ -198,8 +200,8 @@ class TriangleLMOM:
         F, fired, S, z, half, all_fired = self._output(prepared, w)
         lead = w.shape[:-1]
         grad = np.empty((*lead, self.n_params))  # every parameter an input or output label's
-        # [...] → [..., 1]: arrays also for one state (numpy's scalars cost more than the ops)
-        S1, F1 = S[..., None], F[..., None]
+        # a batch: [B] → [B, 1]; one state: 0-d arrays (see _ZERO)
+        S1, F1 = (S[:, None], F[:, None]) if lead else (np.asarray(S), np.asarray(F))
         dF_dw = (z - F1 + w * half) / S1
         if not all_fired:
             dF_dw *= fired[..., None]
@@ -207,10 +209,10 @@ class TriangleLMOM:
             dF_dw *= self.weights
         # consequents: ∂F/∂z_r = w_r / Σ w (0 where none fired: every w_r is 0 there)
         w1 = w[..., None]
-        contrib = (w1 / S1[..., None]) * (_C1 + w1 * _C2)  # [..., R, 3]
+        contrib = (w / S1)[..., None] * (_C1 + w1 * _C2)  # [..., R, 3]
         grad[..., self.out_slice] = (self.rule_term @ contrib).reshape(*lead, -1)
         if self.softmin:
-            J = e * (1.0 - self.k * (G - w_raw[..., None])) * (dF_dw / se)[..., None]
+            J = e * (_ONE - self.k * (G - w_raw[..., None])) * (dF_dw / se)[..., None]
         else:
             J = np.zeros(G.shape)
             np.put_along_axis(J, G.argmin(axis=-1)[..., None], dF_dw[..., None], axis=-1)
