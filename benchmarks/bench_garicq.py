@@ -2,7 +2,7 @@
 
 Each method learns (default configs) from the shipped 13-rule base; GARIC-Q's society is the
 base and 4 perturbations of it, whose rule strengths are one population call of the engine a
-step. The methods are timed in alternating rounds of ``--steps`` loop steps (``loop.run``: act,
+step. The methods are timed in alternating rounds of ``--steps`` loop steps (``loop.learn``: act,
 env step, observe) and each method's best round is kept (the machine may be shared); the env's
 own step is timed alone, so the agents' share is shown too::
 

@@ -5,7 +5,7 @@
 For FQL (``fql_cartpole`` on Gymnasium's ``CartPole-v1``; ε-greedy, and Boltzmann as
 ``fql-boltzmann``) and GARIC (the detuned 13-rule base on ``fuzzyrl/CartPoleContinuous-v0``,
 default config): ``--agents`` single agents (seeds 0, 1, ...) trained one
-after the other by :func:`fuzzyrl.train.loop.run`, each on its own env for ``--steps`` steps,
+after the other by :func:`fuzzyrl.train.loop.learn`, each on its own env for ``--steps`` steps,
 against the population of the same seeds (:mod:`fuzzyrl.agents.population`) for the same steps,
 
 * **list**: over one single env a member (``gym.make``), stepped in turn;

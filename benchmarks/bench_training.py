@@ -7,7 +7,7 @@
   updates) with the configuration of ``examples/garic_cartpole.yaml`` (the README's job), the
   env's own step excluded; target ≤ 100 µs. Wall-clock and CPU (process) time are
   both reported: on a shared machine the CPU time is the steadier of the two.
-* **end to end**: env steps per second of :func:`fuzzyrl.train.loop.run` (no progress bar) with
+* **end to end**: env steps per second of :func:`fuzzyrl.train.loop.learn` (no progress bar) with
   GARIC learning, beside the same loop driving a random policy (uniform forces), and beside a
   bare ``env.step`` loop.
 

@@ -8,7 +8,7 @@ A population is built like one agent, with a list of seeds (or ``n_agents`` and 
 
 Member ``i`` is the single agent built with seed ``seeds[i]`` (:attr:`Population.members`: the
 learner's own class, constructed as usual, so its initial parameters and its random draws are
-the single agent's) and its results are those of ``member.learn(envs[i], total_steps)`` run on
+the single agent's) and its results are those of ``learn(member, envs[i], total_steps)`` run on
 its own: the same episode resets (:func:`fuzzyrl.train.records.episode_seed` of its seed and
 episode number), the same random numbers in the same order from its own ``rng``, the same
 updates. :meth:`Population.learn` takes :meth:`RulebaseLearner.learn

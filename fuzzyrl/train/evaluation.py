@@ -42,7 +42,7 @@ class EvalCallback(Every, Callback):
     """Evaluate the agent's deterministic policy on ``eval_env`` periodically.
 
     Each evaluation runs ``n_episodes`` episodes (reset seeds from the evaluation stream, see
-    :func:`fuzzyrl.train.loop.episode_seed`) of at most ``max_steps`` steps and appends a row
+    :func:`fuzzyrl.train.records.episode_seed`) of at most ``max_steps`` steps and appends a row
     ``steps, episode, mean_return, std_return, mean_length`` to :attr:`results` (and to
     ``log_path`` as CSV when given).
     """
