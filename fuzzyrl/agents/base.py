@@ -6,7 +6,7 @@ A :class:`Learner` is built from the env's Gymnasium spaces, a seed and a typed 
 
     agent = GARIC(rulebase, env.observation_space, env.action_space, seed=0,
                   config=GARICConfig(learning_rate=0.5))
-    fuzzyrl.train.learn(agent, env, total_episodes=50, progress_bar=True, callback=None)
+    fuzzyrl.train.loop.learn(agent, env, total_episodes=50, progress_bar=True, callback=None)
     action = agent.predict(obs, deterministic=True)
     agent.save("runs/garic.zip"); agent = GARIC.load("runs/garic.zip")  # or load_learner(path)
     dump_rulebase(agent.rulebase(), "tuned.yaml")

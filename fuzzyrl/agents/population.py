@@ -3,7 +3,7 @@
 A population is built like one agent, with a list of seeds (or ``n_agents`` and a first seed)::
 
     pop = FQLPopulation(rulebase, env.observation_space, env.action_space, n_agents=64, seed=0)
-    records = pop.learn([gym.make("CartPole-v1") for _ in range(64)], total_steps=10_000)
+    records = learn(pop, [gym.make("CartPole-v1") for _ in range(64)], total_steps=10_000)
     pop.members[3]            # the FQL agent of seed 3, as if it had been trained alone
 
 Member ``i`` is the single agent built with seed ``seeds[i]`` (:attr:`Population.members`: the
@@ -11,11 +11,10 @@ learner's own class, constructed as usual, so its initial parameters and its ran
 the single agent's) and its results are those of ``learn(member, envs[i], total_steps)`` run on
 its own: the same episode resets (:func:`fuzzyrl.train.records.episode_seed` of its seed and
 episode number), the same random numbers in the same order from its own ``rng``, the same
-updates. :meth:`Population.learn` takes :meth:`RulebaseLearner.learn
-<fuzzyrl.agents.base.RulebaseLearner.learn>`'s budgets (steps and/or episodes, a member's own), its
-callbacks (one a member, or shared; each sees its member as the single run would) and its
-progress bar. What is batched is the arithmetic: every step, one inference-engine call evaluates all
-members' states (with one parameter row a member, ``params=[B, n_params]``, when the learner
+updates. The loop (:func:`fuzzyrl.train.loop.learn`) gives a population a single learner's
+budgets (steps and/or episodes, a member's own), callbacks (one a member, or shared; each sees
+its member as the single run would) and progress bar, and calls the batch hooks below. What is
+batched is the arithmetic: every step, one inference-engine call evaluates all members' states (with one parameter row a member, ``params=[B, n_params]``, when the learner
 tunes the rulebase) and the learner's updates run on stacked arrays ``[B, ...]``.
 
 Random draws stay per member — member ``i``'s come from its own generator, in the single
@@ -193,9 +192,9 @@ class Population(ABC, Generic[M]):
     Attributes
     ----------
     members : list of RulebaseLearner
-        The members, single agents of :attr:`member_class`; up to date after :meth:`learn`.
+        The members, single agents of :attr:`member_class`; up to date after training.
     batch : list of RulebaseLearner
-        During :meth:`learn`, the members whose rows the hooks compute, row ``r`` member
+        During training, the members whose rows the hooks compute, row ``r`` member
         ``batch[r]``: all of them, unless the learner drops finished ones (:meth:`keep`).
     """
 
@@ -287,7 +286,7 @@ class Population(ABC, Generic[M]):
     def keep(self, rows: Array) -> bool:
         """Keep only the rows ``rows`` in the batch (the others' members have finished and are
         written back); True if the learner did. By default it does not, and the finished rows
-        are computed on to the end of :meth:`learn` (their results unused)."""
+        are computed on to the end of the run (their results unused)."""
         return False
 
 
