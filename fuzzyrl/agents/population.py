@@ -14,8 +14,9 @@ episode number), the same random numbers in the same order from its own ``rng``,
 updates. The loop (:func:`fuzzyrl.train.loop.learn`) gives a population a single learner's
 budgets (steps and/or episodes, a member's own), callbacks (one a member, or shared; each sees
 its member as the single run would) and progress bar, and calls the batch hooks below. What is
-batched is the arithmetic: every step, one inference-engine call evaluates all members' states (with one parameter row a member, ``params=[B, n_params]``, when the learner
-tunes the rulebase) and the learner's updates run on stacked arrays ``[B, ...]``.
+batched is the arithmetic: every step, one inference-engine call evaluates all members' states
+(with one parameter row a member, ``params=[B, n_params]``, when the learner tunes the
+rulebase) and the learner's updates run on stacked arrays ``[B, ...]``.
 
 Random draws stay per member — member ``i``'s come from its own generator, in the single
 agent's order — in one of two ways:
