@@ -178,6 +178,11 @@ def _train_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", metavar="EXPERIMENT.yaml", help="the experiment file")
     parser.add_argument("--out", metavar="DIR", help="run folder (default: the file's 'out')")
     parser.add_argument("--no-progress", action="store_true", help="no progress bar")
+    parser.add_argument(
+        "--overwrite",
+        action="store_true",
+        help="replace the earlier run in the run folder (a folder fuzzyrl train wrote only)",
+    )
 
 
 @command(
@@ -187,7 +192,9 @@ def train(args: argparse.Namespace) -> int:
     """Run every seed of the experiment and print a one-line summary."""
     from fuzzyrl.train.experiment import train_command
 
-    return train_command(args.file, args.out, progress_bar=not args.no_progress)
+    return train_command(
+        args.file, args.out, progress_bar=not args.no_progress, overwrite=args.overwrite
+    )
 
 
 def _evaluate_arguments(parser: argparse.ArgumentParser) -> None:

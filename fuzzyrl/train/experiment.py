@@ -833,10 +833,30 @@ def summary_line(exp: Experiment, results: list[SeedResult], folder: Path) -> st
     return f"{exp.name}: {what}; run folder {folder}"
 
 
-def train_command(path: str, out: str | None = None, progress_bar: bool = True) -> int:
-    """``fuzzyrl train``: load (bad files raise located errors), run, print the summary line."""
+def train_command(
+    path: str, out: str | None = None, progress_bar: bool = True, overwrite: bool = False
+) -> int:
+    """``fuzzyrl train``: load (bad files raise located errors), run, print the summary line.
+
+    A run folder that already holds files is refused (exit 2: an earlier run is never replaced
+    or mixed with this one's seeds and checkpoints), unless ``overwrite`` and it is a run folder
+    (it has the ``config.yaml`` a run writes first), which is then removed before training.
+    """
+    import shutil
+
     exp = load_experiment(path)
     folder = Path(out) if out is not None else exp.out
+    if folder.exists() and (not folder.is_dir() or any(folder.iterdir())):
+        if not overwrite:
+            print(
+                f"{folder}: already holds a run (or other files); give another --out, or "
+                "--overwrite to replace an earlier run"
+            )
+            return 2
+        if not (folder / "config.yaml").is_file():
+            print(f"{folder}: not a run folder (no config.yaml); --overwrite leaves it alone")
+            return 2
+        shutil.rmtree(folder)
     try:
         results = run_all(exp, folder, progress_bar=progress_bar)
     except ValueError as err:  # the agent refuses the rulebase / spaces (e.g. an input missing)

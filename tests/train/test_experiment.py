@@ -242,3 +242,23 @@ def test_n_agents_trains_the_seeds_as_one_population_into_the_folders_of_separat
     assert main(["train", str(path), "--out", str(alone), "--no-progress"]) == 0
     _same_run_folders(pop, alone, seeds)
     assert load_experiment(tmp_path / "exp.yaml").n_agents == len(seeds)
+
+
+def test_train_never_replaces_an_earlier_run_unless_asked(tmp_path: Path, capsys) -> None:
+    path = _write(tmp_path, GOOD.replace("max_trials: 3", "max_trials: 1"))
+    out = tmp_path / "run"
+    assert main(["train", str(path), "--out", str(out), "--no-progress"]) == 0
+    summary = (out / "summary.json").read_bytes()
+    (out / "seed_7").mkdir()  # a seed of some other run
+    capsys.readouterr()
+    assert main(["train", str(path), "--out", str(out), "--no-progress"]) == 2
+    assert "already holds a run" in capsys.readouterr().out
+    assert (out / "summary.json").read_bytes() == summary and (out / "seed_7").is_dir()
+    assert main(["train", str(path), "--out", str(out), "--no-progress", "--overwrite"]) == 0
+    assert sorted(p.name for p in out.glob("seed_*")) == ["seed_0", "seed_1"]  # no stale seed
+    other = tmp_path / "notes"
+    other.mkdir()
+    (other / "thesis.txt").write_text("mine")
+    assert main(["train", str(path), "--out", str(other), "--overwrite"]) == 2
+    assert "not a run folder" in capsys.readouterr().out
+    assert (other / "thesis.txt").read_text() == "mine"
