@@ -32,6 +32,7 @@ import numpy as np
 from envs import sensor_allocation_v0
 from fuzzyrl import dump_rulebase
 from fuzzyrl.agents.coevolutionary_prl import CoevolutionaryPRLConfig, CoevolutionaryPRLTeam
+from fuzzyrl.train.experiment import agent_spaces
 from fuzzyrl.train.loop import Loop
 from fuzzyrl.train.sweep import mean_ci95
 
@@ -55,13 +56,7 @@ def run_one(
 ) -> tuple[float, float, CoevolutionaryPRLTeam]:
     """Evaluate, train and evaluate again one team; return before, after and the team."""
     env = sensor_allocation_v0.parallel_env()
-    agents = env.possible_agents
-    team = CoevolutionaryPRLTeam(
-        {a: env.observation_space(a) for a in agents},
-        {a: env.action_space(a) for a in agents},
-        seed=seed,
-        config=config,
-    )
+    team = CoevolutionaryPRLTeam(*agent_spaces(env), seed=seed, config=config)
 
     def performance() -> float:
         steps = eval_episodes * env.max_cycles

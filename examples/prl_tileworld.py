@@ -31,6 +31,7 @@ import numpy as np
 from envs import tileworld_v0
 from fuzzyrl import dump_rulebase
 from fuzzyrl.agents.tileworld_agents import KINDS, MACFRLConfig, MACFRLTeam
+from fuzzyrl.train.experiment import agent_spaces
 from fuzzyrl.train.loop import Loop
 from fuzzyrl.train.sweep import mean_ci95
 
@@ -54,13 +55,7 @@ def run_one(
     env = tileworld_v0.parallel_env(
         radius=radius, max_cycles=train_steps + test_steps, **env_kwargs
     )
-    agents = env.possible_agents
-    team = MACFRLTeam(
-        {a: env.observation_space(a) for a in agents},
-        {a: env.action_space(a) for a in agents},
-        seed=seed,
-        config=MACFRLConfig(kind=kind),
-    )
+    team = MACFRLTeam(*agent_spaces(env), seed=seed, config=MACFRLConfig(kind=kind))
     loop = Loop(team, env)
     loop.run(total_steps=train_steps, end_episodes=False)
     rewards, crowd = [], []

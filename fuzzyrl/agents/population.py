@@ -61,14 +61,13 @@ __all__ = ["MemberDraws", "MemberStreams", "Population", "Transition"]
 
 class Transition(NamedTuple):
     """One step of every member: states ``X[B, n_inputs]``, rewards, next states, and where the
-    episode terminated, where that was a failure and where it was truncated (``[B]`` bool)."""
+    episode terminated and where that was a failure (``[B]`` bool)."""
 
     X: Array
     rewards: Array
     X_next: Array
     terminated: Array
     failure: Array
-    truncated: Array | None = None
 
 
 class MemberDraws:

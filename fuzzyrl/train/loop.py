@@ -4,7 +4,7 @@ One step of every row of the batch::
 
     actions = batch.act(X)                                # one action a row
     obs, rewards, terminated, truncated, ... = envs.step(actions)
-    batch.observe(Transition(X, rewards, X_next, terminated, failure, truncated))
+    batch.observe(Transition(X, rewards, X_next, terminated, failure))
 
 What is a batch:
 
@@ -434,7 +434,7 @@ class Loop:
         e0 = np.array([m.num_episodes for m in self.members])
         now = time.perf_counter()
         states = [
-            LoopState(m, envs.env(i), records[i], total_steps, total_episodes, now, int(t0[i]))
+            LoopState(m, envs.env(i), records[i], total_steps, total_episodes)
             for i, m in enumerate(self.members)
         ]
         bar = None
@@ -477,7 +477,7 @@ class Loop:
                     self.learner.num_timesteps += 1  # as the learner's hooks may read it
                 run_rewards += agent_rewards
                 X_next = batch.inputs(obs)
-                batch.observe(Transition(X, rewards, X_next, terminated, failure, truncated))
+                batch.observe(Transition(X, rewards, X_next, terminated, failure))
                 stop = None  # rows whose members finish now (None: none)
                 if any_stepping:
                     stop = np.zeros(len(live), dtype=bool)

@@ -3,7 +3,6 @@ seeds of episodes."""
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -61,10 +60,3 @@ class LoopState:
     records: list[EpisodeRecord]
     total_steps: int | None
     total_episodes: int | None
-    start_time: float
-    start_steps: int
-
-    @property
-    def steps_per_second(self) -> float:
-        elapsed = time.perf_counter() - self.start_time
-        return (self.agent.num_timesteps - self.start_steps) / elapsed if elapsed > 0 else 0.0
