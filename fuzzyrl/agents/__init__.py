@@ -66,7 +66,8 @@ def agent_class(name: str) -> type[Learner]:
 def load_learner(path: str | os.PathLike[str]) -> Learner:
     """The learner saved at ``path`` (:meth:`Learner.save <fuzzyrl.agents.base.Learner.save>`),
     of the registered class its file names; it continues exactly where it was saved."""
-    return agent_class(SavedLearner.read(path).name).load(path)
+    saved = SavedLearner.read(path)
+    return agent_class(saved.name).load(path, saved)
 
 
 def population_class(name: str) -> type[Population]:

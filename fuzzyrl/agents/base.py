@@ -326,10 +326,12 @@ class Learner(ABC):
         return atomic_write(path, buf.getvalue())
 
     @classmethod
-    def load(cls: type[L], path: str | Path) -> L:
+    def load(cls: type[L], path: str | Path, saved: SavedLearner | None = None) -> L:
         """Read a learner of this class written by :meth:`save`; it continues exactly where it
-        was saved. (:func:`fuzzyrl.agents.load_learner` reads one of any registered class.)"""
-        saved = SavedLearner.read(path)
+        was saved. (:func:`fuzzyrl.agents.load_learner` reads one of any registered class and
+        hands over the file's contents it has read, ``saved``.)"""
+        if saved is None:
+            saved = SavedLearner.read(path)
         if cls.name != saved.name:
             raise ValueError(f"{path} holds a '{saved.name}' agent, not '{cls.name}'")
         learner = cls._from_saved(
