@@ -29,6 +29,8 @@ episode of MM's players)::
 
     python examples/soccer.py --seeds 5 --out runs/soccer
 
+``--first-seed K`` runs seeds K … K + N − 1, so that a long run can be split over processes
+(each list in ``results.json`` is one entry a seed, in the order of its ``seeds``).
 ``--players MM QQ`` trains only the two players whose numbers ``results.json``'s keys hold
 (half the CPU: MR costs what MM does).
 """
@@ -199,6 +201,9 @@ def main(argv: list[str] | None = None) -> None:
     assert __doc__ is not None
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seeds", type=int, default=5)
+    parser.add_argument(
+        "--first-seed", type=int, default=0, help="run seeds first-seed … first-seed + seeds − 1"
+    )
     parser.add_argument("--steps", type=int, default=20_000, help="training steps a player")
     parser.add_argument("--challenger-steps", type=int, default=20_000)
     parser.add_argument("--test-steps", type=int, default=10_000)
@@ -233,7 +238,7 @@ def main(argv: list[str] | None = None) -> None:
     untouched: list[float] = []
     cpu: list[float] = []
     mm_last = None
-    for seed in range(args.seeds):
+    for seed in range(args.first_seed, args.first_seed + args.seeds):
         seed_began = time.process_time()
         for label, name, against in players:
             began = time.process_time()
@@ -261,6 +266,7 @@ def main(argv: list[str] | None = None) -> None:
             "state_value": {"shapley": shapley, "minimax_q": learned_v},
             "minimax_q_untouched_q_fraction": untouched,
             "cpu_seconds": cpu,
+            "seeds": list(range(args.first_seed, seed + 1)),
             "table": rows,
             "littman": LITTMAN,
             "settings": {**vars(args), "out": str(args.out), "q_learners": Q_CONFIG},
