@@ -62,11 +62,12 @@ line in an experiment file).
 
 Divergence: :meth:`Learner.check_finite` refuses a learner whose saved state
 (:meth:`Learner._arrays`) holds NaN, ±inf or a value beyond ±:data:`DIVERGED_MAGNITUDE` (whose
-square overflows), naming the step, the episode and every non-finite block
-(:class:`~fuzzyrl.errors.DivergedError`). The loop calls it at episode ends (at most every
-:data:`FINITE_CHECK_STEPS` steps, so that learners' step costs are untouched), when training
-ends and when a step raises; :meth:`Learner.save` calls it too, so no checkpoint, saved agent or
-tuned rulebase of a diverged learner is ever written, and :meth:`Learner.load` refuses one.
+square overflows; in a float32 array, beyond its largest finite value), naming the step, the
+episode and every non-finite block (:class:`~fuzzyrl.errors.DivergedError`). The loop calls
+it at episode ends (at most every :data:`FINITE_CHECK_STEPS` steps, so that learners' step costs
+are untouched), when training ends and when a step raises; :meth:`Learner.save` calls it too,
+so no checkpoint, saved agent or tuned rulebase of a diverged learner is ever written, and
+:meth:`Learner.load` refuses one.
 """
 
 from __future__ import annotations
@@ -424,8 +425,11 @@ class Learner(ABC):
             a = np.asarray(values)
             if a.dtype.kind not in "fc":
                 continue
+            # the bound in the array's own precision (float32's largest is 3.4e38, so 1e150
+            # would round to inf there and let an inf through)
+            bound = min(DIVERGED_MAGNITUDE, float(np.finfo(a.dtype).max))
             with np.errstate(invalid="ignore"):
-                finite = np.abs(a) <= DIVERGED_MAGNITUDE  # False for NaN too
+                finite = np.abs(a) <= bound  # False for NaN too
             if finite.all():
                 continue
             first = int(np.flatnonzero(~finite.reshape(-1))[0])

@@ -8,6 +8,7 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from fuzzyrl import load_rulebase
@@ -104,3 +105,19 @@ def test_a_finite_run_is_still_a_success(tmp_path: Path) -> None:
     records = learn(agent, env, total_episodes=3, progress_bar=False)
     assert len(records) == 3 and all(math.isfinite(r.ret) for r in records)
     assert json.dumps(agent.config.to_dict())
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64, np.complex64])
+@pytest.mark.parametrize("bad", [math.inf, -math.inf, math.nan])
+def test_a_non_finite_entry_is_refused_in_any_float_precision(dtype: type, bad: float) -> None:
+    """A deep learner's float32 weights: inf must not pass for finite (1e150 is inf in float32)."""
+    from fuzzyrl.agents.random_policy import RandomLearner
+
+    env = make_env("fuzzyrl/CartPoleContinuous-v0", {})
+    agent = RandomLearner(env.observation_space, env.action_space)
+    weights = np.zeros(4, dtype=dtype)
+    agent._arrays = lambda: {"weights": weights}  # type: ignore[method-assign]
+    agent.check_finite()  # zeros are finite, and no overflow warning is raised
+    weights[2] = bad
+    with pytest.raises(DivergedError, match=r"'weights' \(1 of 4 not finite, first \[2\]"):
+        agent.check_finite()
