@@ -9,7 +9,8 @@ learning rate of 0.005 (figure 11), and under forced cooperation fail without it
 and succeed with it (figures 12–13). Stable-Baselines3's DQN and PPO, one model for both agents
 through SuperSuit (:mod:`envs.sb3_vec`), are the off-the-shelf baselines on the same env.
 
-Parts (``--parts``, all by default; a run adds its parts to an existing ``DIR/results.json``):
+Parts (``--parts``, all by default; a run adds its parts to an existing ``DIR/results.json``;
+``--learners`` keeps some rows of the LBF table, e.g. ``dqn,dqn_lr_0.005``):
 
 * ``task_a`` — Q-learning and SARSA on ``fuzzyrl/GridItem-v0`` (8 × 8), ``--episodes-a``
   episodes, γ 0.99, α 0.1, ε from 1 × 0.995 an episode down to 0.01 (ours: the report decays ε
@@ -444,7 +445,22 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--state-b", choices=joint_item_v0.STATES, default="offsets")
     parser.add_argument("--steps", type=int, default=30_000, help="env steps of an LBF run")
     parser.add_argument("--eval-every", type=int, default=5000)
+    parser.add_argument(
+        "--learners",
+        help="comma-separated rows of the LBF table to run (default: every row of --parts), "
+        "e.g. dqn,dqn_lr_0.005",
+    )
     args = parser.parse_args(argv)
+    runs = lbf_runs(args.parts, args.steps, args.eval_every)
+    if args.learners:
+        wanted = set(args.learners.split(","))
+        rows = {row_name(*k) for k in runs}
+        if wanted - rows:
+            parser.error(
+                f"--learners: no row {', '.join(sorted(wanted - rows))} in --parts' LBF runs "
+                f"({', '.join(sorted(rows))})"
+            )
+        runs = {k: run for k, run in runs.items() if row_name(*k) in wanted}
     import torch
 
     torch.set_num_threads(1)
@@ -473,7 +489,6 @@ def main(argv: list[str] | None = None) -> None:
             "random": random_return(LBF),
             "random_forced_coop": random_return({**LBF, "force_coop": True}),
         }
-    runs = lbf_runs(args.parts, args.steps, args.eval_every)
     for key, label in runs:  # a rerun replaces a learner's seeds
         results.setdefault(key, {})[label] = []
         results.setdefault("training_return", {})[row_name(key, label)] = []
