@@ -35,6 +35,19 @@ def test_the_soccer_example_writes_the_issues_keys(tmp_path: Path) -> None:
     assert len(results["state_value"]["minimax_q"]) == 2
     assert (tmp_path / "learning_curves.png").stat().st_size > 0
     assert len(list((tmp_path / "frames").glob("frame_*.png"))) >= 2
+    assert results["seeds"] == [0, 1]
+    # --first-seed runs the same seed again, alone: a long run split over processes
+    example().main(
+        ["--seeds", "1", "--first-seed", "1", "--steps", "300", "--challenger-steps", "300",
+         "--test-steps", "300", "--max-steps", "30", "--window", "2", "--players", "MM", "QQ",
+         "--out", str(tmp_path / "seed_1")]
+    )  # fmt: skip
+    alone = json.loads((tmp_path / "seed_1" / "results.json").read_text())
+    assert alone["seeds"] == [1]
+    assert alone["state_value"]["minimax_q"] == results["state_value"]["minimax_q"][1:]
+    assert alone["table"]["QQ"] == {
+        o: {k: v[1:] for k, v in row.items()} for o, row in results["table"]["QQ"].items()
+    }
 
 
 def test_the_soccer_example_needs_the_players_of_its_keys(tmp_path: Path) -> None:
