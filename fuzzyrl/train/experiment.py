@@ -406,10 +406,15 @@ def _read_rulebase(chk: _Checker, doc: Any, exp: Experiment, here: Path) -> None
             chk.fail(("rulebase",), str(err))
         return
     candidate = here / value
-    if candidate.is_file():
+    itself = candidate.is_file() and candidate.resolve() == Path(exp.source).resolve()
+    if candidate.is_file() and not itself:
         exp.rulebase = candidate
         return
-    message = f"no rulebase file '{value}' (relative to the experiment file: {candidate})"
+    message = (
+        f"'rulebase: {value}' names this experiment file itself"
+        if itself
+        else f"no rulebase file '{value}' (relative to the experiment file: {candidate})"
+    )
     try:
         rulebase_path(Path(value).name)
         message += f"; for the shipped rulebase of that name write '{SHIPPED}{Path(value).name}'"

@@ -49,6 +49,8 @@ def _write(tmp_path: Path, text: str, name: str = "exp.yaml") -> Path:
         (("env: fuzzyrl/CartPoleContinuous-v0", "env: fuzzyrl/CartPoleContinous-v0"), 2, 6,
          "unknown env id 'fuzzyrl/CartPoleContinous-v0' — did you mean"),
         (("rulebase: shipped:cartpole_garic.yaml", "rulebase: nowhere.yaml"), 5, 11, "no rulebase file 'nowhere.yaml'"),  # noqa: E501
+        (("rulebase: shipped:cartpole_garic.yaml", "rulebase: exp.yaml"), 5, 11, "'rulebase: exp.yaml' names this experiment file itself"),  # noqa: E501
+        (("rulebase: shipped:cartpole_garic.yaml", "rulebase: ./cartpole_garic.yaml"), 5, 11, "write 'shipped:cartpole_garic.yaml'"),  # noqa: E501
         (("detune: {low: 0.02, high: 0.1}", "detune: {low: 0.02, hihg: 0.1}"), 6, 21,
          "unknown key 'hihg' in detune — did you mean 'high'?"),
         (("checkpoint_every: {episodes: 2}", "checkpoint_every: {every: 2}"), 12, 20,
