@@ -1,7 +1,7 @@
 """Every experiment file shipped in examples/ trains at a tiny budget through ``fuzzyrl train``
 (one seed, or a population of two; its own budget key cut to a few steps or one episode): the run
-folder gets its summary, and every seed's agent loads back and continues (the full budgets'
-results are in docs/results.md)."""
+folder gets its summary, every seed's agent loads back, and ``fuzzyrl evaluate`` plays it (the
+full budgets' results are in docs/results.md)."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ import pytest
 
 from fuzzyrl.agents import AGENTS, load_learner
 from fuzzyrl.io.yaml_io import read_document
-from fuzzyrl.train.experiment import load_experiment, run_all
+from fuzzyrl.train.experiment import evaluate_command, load_experiment, run_all
 
 ROOT = Path(__file__).resolve().parents[2]
 EXPERIMENTS = sorted(
@@ -68,3 +68,5 @@ def test_the_example_experiment_trains_saves_and_loads(path: Path, tmp_path: Pat
         # tests, so no episode need end); an episode budget is the steps of its episodes
         spent = exp.total_steps or sum(rec.length for rec in r.records)
         assert agent.num_timesteps == spent > 0
+    # and `fuzzyrl evaluate` plays every seed's agent on the run's env
+    assert evaluate_command(str(tmp_path), episodes=1, max_steps=20) == 0
