@@ -15,6 +15,12 @@ from pettingzoo import ParallelEnv
 from envs._actions import space_action
 
 ActionT = TypeVar("ActionT")
+ObsT = TypeVar("ObsT")
+#: what ``ParallelEnv.step`` returns, an agent's observation being an ``ObsT``: observations,
+#: rewards, terminations, truncations and infos, each a dict keyed by agent name.
+ParallelStep = tuple[
+    dict[str, ObsT], dict[str, float], dict[str, bool], dict[str, bool], dict[str, dict[str, Any]]
+]
 
 
 def discrete_joint_action(env: ParallelEnv, actions: dict[str, Any]) -> list[int]:
@@ -88,15 +94,7 @@ class PotentialParallelEnv(ParallelEnv[str, Observation, ActionT], Generic[Actio
         self._reset_world()
         return self.observations(), {agent: {} for agent in self.agents}
 
-    def step(
-        self, actions: dict[str, ActionT]
-    ) -> tuple[
-        dict[str, Observation],
-        dict[str, float],
-        dict[str, bool],
-        dict[str, bool],
-        dict[str, dict[str, Any]],
-    ]:
+    def step(self, actions: dict[str, ActionT]) -> ParallelStep[Observation]:
         """Apply every live agent's action at once (all agents must act, each an action of its
         space; a step before ``reset`` or after the episode ended is refused)."""
         if not self.agents:

@@ -25,7 +25,7 @@ from pettingzoo import ParallelEnv
 from scipy import sparse
 
 from envs import _render
-from envs._parallel import discrete_joint_action
+from envs._parallel import ParallelStep, discrete_joint_action
 
 __all__ = [
     "ACTIONS",
@@ -327,15 +327,7 @@ class GridWorldTeamEnv(ParallelEnv[str, np.int64, np.int64]):
         self.steps = 0
         return self._observations(), {a: {} for a in self.agents}
 
-    def step(
-        self, actions: dict[str, Any]
-    ) -> tuple[
-        dict[str, np.int64],
-        dict[str, float],
-        dict[str, bool],
-        dict[str, bool],
-        dict[str, dict[str, Any]],
-    ]:
+    def step(self, actions: dict[str, Any]) -> ParallelStep[np.int64]:
         """Both agents' moves at once."""
         joint = discrete_joint_action(self, actions)
         self.cells, rewards = self.joint_step(self.cells, (joint[0], joint[1]))

@@ -130,6 +130,8 @@ import numpy.typing as npt
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from envs._parallel import ParallelStep
+
 IntArray = npt.NDArray[np.int64]
 
 __all__ = [
@@ -508,15 +510,7 @@ class HoseTransportParallelEnv(ParallelEnv[str, np.int64, np.int64]):
         s = np.int64(self.episode.reset(self.rng))
         return dict.fromkeys(self.agents, s), {a: {} for a in self.agents}
 
-    def step(
-        self, actions: dict[str, Any]
-    ) -> tuple[
-        dict[str, np.int64],
-        dict[str, float],
-        dict[str, bool],
-        dict[str, bool],
-        dict[str, dict[str, Any]],
-    ]:
+    def step(self, actions: dict[str, Any]) -> ParallelStep[np.int64]:
         """Move the robots (every live robot must be given an action)."""
         missing = [a for a in self.agents if a not in actions]
         if missing:

@@ -48,6 +48,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from envs._parallel import ParallelStep
 from envs.grid_item import MOVES, draw_cells
 
 __all__ = ["STATES", "JointItemEnv", "parallel_env"]
@@ -130,15 +131,7 @@ class JointItemEnv(ParallelEnv[str, int, int]):
         self.cycle = 0
         return self._observe(), {a: {} for a in self.agents}
 
-    def step(
-        self, actions: dict[str, int]
-    ) -> tuple[
-        dict[str, int],
-        dict[str, float],
-        dict[str, bool],
-        dict[str, bool],
-        dict[str, dict[str, Any]],
-    ]:
+    def step(self, actions: dict[str, int]) -> ParallelStep[int]:
         if not self.agents:
             raise RuntimeError("step() after the episode ended: call reset()")
         for i, a in enumerate(self.possible_agents):

@@ -80,6 +80,8 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from envs._parallel import ParallelStep
+
 __all__ = ["FORCED_COOP_SHAPING", "LBFParallelEnv", "parallel_env"]
 
 #: the report's forced-cooperation shaping (seed ``002``, §4.3).
@@ -193,15 +195,7 @@ class LBFParallelEnv(ParallelEnv[str, np.ndarray, int]):
         self.lbf_return = 0.0
         return dict(zip(self.agents, obs, strict=True)), {a: {} for a in self.agents}
 
-    def step(
-        self, actions: dict[str, int]
-    ) -> tuple[
-        dict[str, np.ndarray],
-        dict[str, float],
-        dict[str, bool],
-        dict[str, bool],
-        dict[str, dict[str, Any]],
-    ]:
+    def step(self, actions: dict[str, int]) -> ParallelStep[np.ndarray]:
         if not self.agents:
             raise RuntimeError("step() after the episode ended: call reset()")
         missing = set(self.agents) - set(actions)

@@ -24,7 +24,7 @@ import numpy.typing as npt
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from envs._parallel import discrete_joint_action
+from envs._parallel import ParallelStep, discrete_joint_action
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -205,15 +205,7 @@ class MatrixGameEnv(ParallelEnv[str, np.int64, np.int64]):
         self.round = 0
         return {a: np.int64(0) for a in self.agents}, {a: {} for a in self.agents}
 
-    def step(
-        self, actions: dict[str, Any]
-    ) -> tuple[
-        dict[str, np.int64],
-        dict[str, float],
-        dict[str, bool],
-        dict[str, bool],
-        dict[str, dict[str, Any]],
-    ]:
+    def step(self, actions: dict[str, Any]) -> ParallelStep[np.int64]:
         """Play one round: every player's action at once (refused before ``reset`` or after
         the last round)."""
         joint = discrete_joint_action(self, actions)

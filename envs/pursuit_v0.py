@@ -96,6 +96,7 @@ from gymnasium.vector.utils import batch_space
 from pettingzoo import ParallelEnv
 
 from envs import _render
+from envs._parallel import ParallelStep
 
 __all__ = [
     "MOVES",
@@ -522,15 +523,7 @@ class PursuitEnv(ParallelEnv[str, npt.NDArray[np.float32], int]):
         self.agents = list(self.possible_agents)
         return self._observations(), {a: {} for a in self.agents}
 
-    def step(
-        self, actions: dict[str, int]
-    ) -> tuple[
-        dict[str, npt.NDArray[np.float32]],
-        dict[str, float],
-        dict[str, bool],
-        dict[str, bool],
-        dict[str, dict[str, Any]],
-    ]:
+    def step(self, actions: dict[str, int]) -> ParallelStep[npt.NDArray[np.float32]]:
         """Every pursuer's action at once (all must act)."""
         missing = set(self.possible_agents) - set(actions)
         if missing or not self.agents:

@@ -19,7 +19,7 @@ from pettingzoo import ParallelEnv
 from scipy import sparse
 
 from envs import _render
-from envs._parallel import discrete_joint_action
+from envs._parallel import ParallelStep, discrete_joint_action
 
 __all__ = [
     "ACTIONS",
@@ -243,15 +243,7 @@ class SoccerEnv(ParallelEnv[str, np.int64, np.int64]):
         self.state_index = start_states()[int(self.rng.integers(2))]
         return self._observations(), {a: {} for a in self.agents}
 
-    def step(
-        self, actions: dict[str, Any]
-    ) -> tuple[
-        dict[str, np.int64],
-        dict[str, float],
-        dict[str, bool],
-        dict[str, bool],
-        dict[str, dict[str, Any]],
-    ]:
+    def step(self, actions: dict[str, Any]) -> ParallelStep[np.int64]:
         """Both players' moves, in random order."""
         joint = discrete_joint_action(self, actions)
         a_first = bool(self.rng.integers(2) == 0)
