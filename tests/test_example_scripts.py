@@ -66,3 +66,14 @@ def test_the_example_script_writes_its_results(script: str, tmp_path: Path) -> N
     if script == "pursuit":
         assert results["budget_env_steps"] == 200
         assert [len(results["final_return"][k]) for k in ("fql", "prl")] == [1, 1]
+
+
+#: the example scripts whose own test modules run them (tests/agents/test_fql.py,
+#: tests/agents/test_garic.py, tests/test_ball_screw_example.py, ...)
+OWN_TESTS = {"ball_screw", "fql_cartpole", "garic_cartpole", "hose_transport", "lbforaging",
+             "matrix_games", "soccer"}  # fmt: skip
+
+
+def test_every_example_script_is_run_by_a_test() -> None:
+    scripts = {p.stem for p in (ROOT / "examples").glob("*.py")}
+    assert scripts == set(SCRIPTS) | OWN_TESTS
