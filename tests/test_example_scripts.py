@@ -1,7 +1,7 @@
-"""Every example script without a test of its own runs end to end at a tiny budget, in a fresh
-interpreter as a user runs it (``python examples/NAME.py ... --out DIR``), and writes its
-``results.json`` with the headline keys its issue names, one entry a seed (the full runs'
-numbers are in docs/results.md; the other scripts have their own tests)."""
+"""Every example script without a test module of its own runs end to end at a tiny budget, in
+a fresh interpreter as a user runs it (``python examples/NAME.py ... --out DIR``), and writes its
+``results.json`` with the headline keys its issue names (the full runs' numbers are in
+docs/results.md)."""
 
 from __future__ import annotations
 
@@ -22,6 +22,10 @@ SCRIPTS: dict[str, tuple[list[str], set[str]]] = {
     ),
     "env_baselines": ([], {"tileworld (radius 5) random", "sensor allocation greedy"}),
     "fql_mountaincar": (["--episodes", "2", "--eval", "1"], {"final_return"}),
+    "fql_cartpole": (["--episodes", "3"], {"episodes_to_475", "best_100_average"}),
+    "garic_cartpole": (
+        ["--max-trials", "2", "--horizon", "200", "--no-progress"], {"trials_to_success", "seeds"}
+    ),
     "garicq_cartpole": (
         ["--blocks", "tuned", "--methods", "garic,multi_garic_q", "--horizon", "200",
          "--max-trials", "2", "--max-steps", "300", "--workers", "1"],
@@ -68,10 +72,9 @@ def test_the_example_script_writes_its_results(script: str, tmp_path: Path) -> N
         assert [len(results["final_return"][k]) for k in ("fql", "prl")] == [1, 1]
 
 
-#: the example scripts whose own test modules run them (tests/agents/test_fql.py,
-#: tests/agents/test_garic.py, tests/test_ball_screw_example.py, ...)
-OWN_TESTS = {"ball_screw", "fql_cartpole", "garic_cartpole", "hose_transport", "lbforaging",
-             "matrix_games", "soccer"}  # fmt: skip
+#: the example scripts whose own test modules run them (tests/test_ball_screw_example.py,
+#: tests/test_hose_transport_example.py, tests/train/test_lbforaging_example.py, ...)
+OWN_TESTS = {"ball_screw", "hose_transport", "lbforaging", "matrix_games", "soccer"}
 
 
 def test_every_example_script_is_run_by_a_test() -> None:
