@@ -191,13 +191,16 @@ class SoccerEnv(ParallelEnv[str, np.int64, np.int64]):
 
     Terminated by a goal (one game; Littman's board is reset for the next game, which here is
     the next episode). Truncated — a draw — after ``max_steps`` steps (ours: the issue's step
-    limit; Littman ends his test games otherwise).
+    limit), and, with ``draw_probability`` p > 0, at every step with probability p (Littman's
+    game: "a 10% chance of step termination", p = 0.1; drawn from the env's generator after
+    the move order, so that p = 0 leaves every seeded game as it was).
 
     ## Arguments
 
     | Argument | Default | Description |
     |---|---|---|
     | ``max_steps`` | 100 | steps after which the game is a draw (ours) |
+    | ``draw_probability`` | 0.0 | a step's chance of ending the game in a draw (Littman: 0.1) |
     | ``render_mode`` | None | ``"rgb_array"`` for frames |
     """
 
@@ -205,12 +208,17 @@ class SoccerEnv(ParallelEnv[str, np.int64, np.int64]):
     #: pixels a cell side in the frames.
     CELL = 48
 
-    def __init__(self, max_steps: int = 100, render_mode: str | None = None) -> None:
+    def __init__(
+        self, max_steps: int = 100, draw_probability: float = 0.0, render_mode: str | None = None
+    ) -> None:
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"unsupported render_mode {render_mode!r}")
         if int(max_steps) < 1:
             raise ValueError(f"max_steps must be ≥ 1, got {max_steps}")
+        if not 0.0 <= float(draw_probability) < 1.0:
+            raise ValueError(f"draw_probability must be in [0, 1), got {draw_probability}")
         self.max_steps = int(max_steps)
+        self.draw_probability = float(draw_probability)
         self.render_mode = render_mode
         self.possible_agents = list(AGENTS)
         self.agents: list[str] = []
@@ -250,7 +258,11 @@ class SoccerEnv(ParallelEnv[str, np.int64, np.int64]):
         self.state_index, scorer = outcomes(self.state_index, joint[0], joint[1], a_first)
         self.steps += 1
         over = scorer >= 0
-        truncated = not over and self.steps >= self.max_steps
+        truncated = not over and (
+            self.steps >= self.max_steps
+            or self.draw_probability > 0.0
+            and self.rng.random() < self.draw_probability
+        )
         reward = 0.0 if not over else (1.0 if scorer == 0 else -1.0)
         agents = self.agents
         if over or truncated:

@@ -8,7 +8,9 @@ Each frozen A then plays ``--test-steps`` steps against a uniformly random B, ag
 hand-built B of ``envs.soccer_v0`` and against its challenger: a Q-learner B trained for
 ``--challenger-steps`` steps against the frozen A (``fuzzyrl.train.games.best_response``).
 A's win rate is the fraction of the games completed in the test steps that A won (a game
-without a goal in ``--max-steps`` steps is a draw). Shapley's value iteration gives the game's
+without a goal in ``--max-steps`` steps is a draw; with ``--draw-probability 0.1`` every step
+also ends the game in a draw with probability 0.1, in training and in the tests, as Littman's
+game does — ours by default is the step limit alone). Shapley's value iteration gives the game's
 exact value of the start state with the ball at A, beside minimax-Q's learned V_A there.
 
 Settings (Littman's unless marked ours): γ = 0.9; minimax-Q's α from 1 decayed to 0.01 over the
@@ -21,7 +23,8 @@ Writes to ``--out``: ``results.json`` (``win_rate_vs_challenger`` = {"minimax_q"
 "independent_q": [QQ a seed]}, ``state_value`` = {"shapley": v, "minimax_q": [MM's V a seed]},
 ``minimax_q_untouched_q_fraction`` (a seed: the share of MM's Q_A entries training never
 moved from their initial value), ``cpu_seconds`` (a seed) and ``table``: every trained
-player's win rate against each opponent a seed, games completed, the settings; both files are
+player's win rate against each opponent a seed, the games completed and those decided by a goal
+(:data:`TEST_KEYS`), the settings; both files are
 rewritten after every seed), ``results.md`` (the table beside Littman's),
 ``learning_curves.png`` (A's and B's return an episode during training: the median and
 interquartile range over the seeds, in windows of episodes) and ``frames/`` (an rgb_array
@@ -73,11 +76,16 @@ LITTMAN = {
     "QQ": {"random": (99.5, 8600), "hand-built": (76.3, 3300), "challenger": (0.0, 1200)},
 }
 Q_CONFIG = {"discount": 0.9, "learning_rate": 0.3, "epsilon": 0.2}
+#: what a test measures against each opponent: A's share of the games completed that it won, the
+#: games completed, and those of them decided by a goal (not a draw).
+TEST_KEYS = ("win_rate", "games", "decided")
 
 
 def make_env(args: argparse.Namespace, render: bool = False) -> Any:
     return soccer_v0.parallel_env(
-        max_steps=args.max_steps, render_mode="rgb_array" if render else None
+        max_steps=args.max_steps,
+        draw_probability=args.draw_probability,
+        render_mode="rgb_array" if render else None,
     )
 
 
@@ -97,8 +105,9 @@ def train(learner_name: str, against: str, seed: int, args: argparse.Namespace) 
     return learner, records
 
 
-def test(learner: Any, seed: int, args: argparse.Namespace) -> dict[str, tuple[float, int]]:
-    """The frozen A's win rate and games completed against each opponent."""
+def test(learner: Any, seed: int, args: argparse.Namespace) -> dict[str, tuple[float, int, int]]:
+    """The frozen A's win rate, the games completed and those decided by a goal, against each
+    opponent."""
     env = make_env(args)
     a = frozen(learner, "A", deterministic=True)
     challenger = best_response(
@@ -117,7 +126,7 @@ def test(learner: Any, seed: int, args: argparse.Namespace) -> dict[str, tuple[f
     out = {}
     for name, b in opponents.items():
         pay = empirical_payoff(env, {"A": a, "B": b}, steps=args.test_steps, seed=seed)
-        out[name] = (pay.wins["A"], pay.episodes)
+        out[name] = (pay.wins["A"], pay.episodes, round(pay.episodes * (1.0 - pay.draws)))
     return out
 
 
@@ -177,15 +186,26 @@ def table(results: dict[str, Any]) -> str:
         "% of games won by A (median over seeds; games completed in the test steps), ours beside "
         "Littman's (1994, Table 1; 100 000 test steps):",
         "",
-        "| A | opponent | ours: % won | ours: games | Littman: % won | Littman: games |",
-        "|---|---|---|---|---|---|",
+        "| A | opponent | ours: % won | ours: games (decided by a goal) | ours: % of the decided "
+        "won | Littman: % won | Littman: games |",
+        "|---|---|---|---|---|---|---|",
     ]
     for label, row in results["table"].items():
         for opponent in OPPONENTS:
             wins = 100 * np.median(row[opponent]["win_rate"])
             games = int(np.median(row[opponent]["games"]))
+            decided = int(np.median(row[opponent]["decided"]))
+            of_decided = 100 * np.median(
+                [
+                    rate * n / d if d else 0.0
+                    for rate, n, d in zip(*(row[opponent][k] for k in TEST_KEYS), strict=True)
+                ]
+            )
             pub = LITTMAN[label][opponent]
-            lines.append(f"| {label} | {opponent} | {wins:.1f} | {games} | {pub[0]} | {pub[1]} |")
+            lines.append(
+                f"| {label} | {opponent} | {wins:.1f} | {games} ({decided}) | {of_decided:.1f} | "
+                f"{pub[0]} | {pub[1]} |"
+            )
     sv = results["state_value"]
     lines += [
         "",
@@ -208,6 +228,12 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--challenger-steps", type=int, default=20_000)
     parser.add_argument("--test-steps", type=int, default=10_000)
     parser.add_argument("--max-steps", type=int, default=100, help="steps before a draw")
+    parser.add_argument(
+        "--draw-probability",
+        type=float,
+        default=0.0,
+        help="a step's chance of a draw, in training and tests (Littman: 0.1; default: none)",
+    )
     parser.add_argument("--window", type=int, default=50, help="games a curve point")
     parser.add_argument(
         "--players",
@@ -220,6 +246,8 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     if not {"MM", "QQ"} <= set(args.players):
         parser.error("--players must include MM and QQ (results.json's keys are theirs)")
+    if not 0.0 <= args.draw_probability < 1.0:
+        parser.error(f"--draw-probability must be in [0, 1), got {args.draw_probability}")
     players = [p for p in PLAYERS if p[0] in args.players]
     args.out.mkdir(parents=True, exist_ok=True)
 
@@ -229,7 +257,7 @@ def main(argv: list[str] | None = None) -> None:
     print(f"Shapley's value of the start (ball at A): {shapley:.4f}")
 
     rows: dict[str, dict[str, dict[str, list[float]]]] = {
-        label: {o: {"win_rate": [], "games": []} for o in OPPONENTS} for label, *_ in players
+        label: {o: {k: [] for k in TEST_KEYS} for o in OPPONENTS} for label, *_ in players
     }
     curves: dict[str, dict[str, list[np.ndarray]]] = {
         label: {"A": [], "B": []} for label, *_ in players
@@ -245,9 +273,9 @@ def main(argv: list[str] | None = None) -> None:
             learner, records = train(name, against, seed, args)
             for agent in ("A", "B"):
                 curves[label][agent].append(windowed(records, agent, args.window))
-            for opponent, (rate, games) in test(learner, seed, args).items():
-                rows[label][opponent]["win_rate"].append(rate)
-                rows[label][opponent]["games"].append(games)
+            for opponent, measured in test(learner, seed, args).items():
+                for key, value in zip(TEST_KEYS, measured, strict=True):
+                    rows[label][opponent][key].append(value)
             if label == "MM":
                 learned_v.append(float(learner.V["A"][start]))
                 # how much of A's table training reached: Q(x, u, o) entries never moved from

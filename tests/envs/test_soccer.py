@@ -74,6 +74,45 @@ def test_a_game_without_goal_is_a_draw_after_max_steps() -> None:
     assert rewards == {"A": 0.0, "B": 0.0}
 
 
+def test_a_draw_chance_a_step_ends_standing_games_after_geometric_lengths() -> None:
+    """Littman's 0.1 draw chance a step: games of two standing players last 1/p steps on average
+    (truncated, never terminated), and the API and seed tests still pass."""
+    parallel_seed_test(lambda: soccer_v0.parallel_env(draw_probability=0.1), num_cycles=200)
+    env = soccer_v0.parallel_env(max_steps=10_000, draw_probability=0.1)
+    env.reset(seed=3)
+    lengths = []
+    for _ in range(2000):
+        steps = 0
+        while env.agents:
+            _, _, terminations, truncations, _ = env.step({"A": STAND, "B": STAND})
+            steps += 1
+        assert all(truncations.values()) and not any(terminations.values())
+        lengths.append(steps)
+        env.reset()
+    # the mean of 2 000 geometric lengths with p = 0.1: 10, standard error 0.21
+    assert abs(np.mean(lengths) - 10.0) < 1.0 and min(lengths) == 1
+
+
+def test_no_draw_chance_draws_nothing_more_from_the_generator() -> None:
+    """With p = 0 the env's generator gives the ball's first holder and the move orders only,
+    as before the option existed: a replica drawing just those follows the env state for state."""
+    env = soccer_v0.parallel_env(max_steps=10_000)
+    env.reset(seed=5)
+    replica = np.random.default_rng(5)
+    state = soccer_v0.start_states()[int(replica.integers(2))]
+    moves = np.random.default_rng(0)
+    for _ in range(500):
+        a, b = int(moves.integers(5)), int(moves.integers(5))
+        env.step({"A": a, "B": b})
+        state, scorer = outcomes(state, a, b, bool(replica.integers(2) == 0))
+        assert env.state_index == state
+        if scorer >= 0:
+            env.reset()
+            state = soccer_v0.start_states()[int(replica.integers(2))]
+    with pytest.raises(ValueError, match="draw_probability"):
+        soccer_v0.parallel_env(draw_probability=1.0)
+
+
 def test_the_model_is_the_envs_dynamics() -> None:
     P, R = soccer_v0.model()
     n = soccer_v0.N_STATES
