@@ -260,8 +260,7 @@ class SoccerEnv(ParallelEnv[str, np.int64, np.int64]):
         over = scorer >= 0
         truncated = not over and (
             self.steps >= self.max_steps
-            or self.draw_probability > 0.0
-            and self.rng.random() < self.draw_probability
+            or (self.draw_probability > 0.0 and self.rng.random() < self.draw_probability)
         )
         reward = 0.0 if not over else (1.0 if scorer == 0 else -1.0)
         agents = self.agents

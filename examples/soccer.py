@@ -23,8 +23,8 @@ Writes to ``--out``: ``results.json`` (``win_rate_vs_challenger`` = {"minimax_q"
 "independent_q": [QQ a seed]}, ``state_value`` = {"shapley": v, "minimax_q": [MM's V a seed]},
 ``minimax_q_untouched_q_fraction`` (a seed: the share of MM's Q_A entries training never
 moved from their initial value), ``cpu_seconds`` (a seed) and ``table``: every trained
-player's win rate against each opponent a seed, the games completed and those decided by a goal
-(:data:`TEST_KEYS`), the settings; both files are
+player's win rate against each opponent a seed, the games completed, those decided by a goal
+and A's share of them (:data:`TEST_KEYS`), the settings; both files are
 rewritten after every seed), ``results.md`` (the table beside Littman's),
 ``learning_curves.png`` (A's and B's return an episode during training: the median and
 interquartile range over the seeds, in windows of episodes) and ``frames/`` (an rgb_array
@@ -77,8 +77,8 @@ LITTMAN = {
 }
 Q_CONFIG = {"discount": 0.9, "learning_rate": 0.3, "epsilon": 0.2}
 #: what a test measures against each opponent: A's share of the games completed that it won, the
-#: games completed, and those of them decided by a goal (not a draw).
-TEST_KEYS = ("win_rate", "games", "decided")
+#: games completed, those of them decided by a goal (not a draw), and A's share of those.
+TEST_KEYS = ("win_rate", "games", "decided", "won_of_decided")
 
 
 def make_env(args: argparse.Namespace, render: bool = False) -> Any:
@@ -105,9 +105,8 @@ def train(learner_name: str, against: str, seed: int, args: argparse.Namespace) 
     return learner, records
 
 
-def test(learner: Any, seed: int, args: argparse.Namespace) -> dict[str, tuple[float, int, int]]:
-    """The frozen A's win rate, the games completed and those decided by a goal, against each
-    opponent."""
+def test(learner: Any, seed: int, args: argparse.Namespace) -> dict[str, tuple[Any, ...]]:
+    """Against each opponent, what the frozen A's tests measure (:data:`TEST_KEYS`)."""
     env = make_env(args)
     a = frozen(learner, "A", deterministic=True)
     challenger = best_response(
@@ -126,7 +125,9 @@ def test(learner: Any, seed: int, args: argparse.Namespace) -> dict[str, tuple[f
     out = {}
     for name, b in opponents.items():
         pay = empirical_payoff(env, {"A": a, "B": b}, steps=args.test_steps, seed=seed)
-        out[name] = (pay.wins["A"], pay.episodes, round(pay.episodes * (1.0 - pay.draws)))
+        decided = 1.0 - pay.draws
+        won_of_decided = pay.wins["A"] / decided if decided else 0.0
+        out[name] = (pay.wins["A"], pay.episodes, round(pay.episodes * decided), won_of_decided)
     return out
 
 
@@ -195,12 +196,7 @@ def table(results: dict[str, Any]) -> str:
             wins = 100 * np.median(row[opponent]["win_rate"])
             games = int(np.median(row[opponent]["games"]))
             decided = int(np.median(row[opponent]["decided"]))
-            of_decided = 100 * np.median(
-                [
-                    rate * n / d if d else 0.0
-                    for rate, n, d in zip(*(row[opponent][k] for k in TEST_KEYS), strict=True)
-                ]
-            )
+            of_decided = 100 * np.median(row[opponent]["won_of_decided"])
             pub = LITTMAN[label][opponent]
             lines.append(
                 f"| {label} | {opponent} | {wins:.1f} | {games} ({decided}) | {of_decided:.1f} | "

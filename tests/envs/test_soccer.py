@@ -76,7 +76,7 @@ def test_a_game_without_goal_is_a_draw_after_max_steps() -> None:
 
 def test_a_draw_chance_a_step_ends_standing_games_after_geometric_lengths() -> None:
     """Littman's 0.1 draw chance a step: games of two standing players last 1/p steps on average
-    (truncated, never terminated), and the API and seed tests still pass."""
+    (truncated, never terminated), and PettingZoo's seed test still passes."""
     parallel_seed_test(lambda: soccer_v0.parallel_env(draw_probability=0.1), num_cycles=200)
     env = soccer_v0.parallel_env(max_steps=10_000, draw_probability=0.1)
     env.reset(seed=3)
